@@ -1,0 +1,73 @@
+// dart monitor: lists the live services (from their ServiceStatus) and the DDS graph (from
+// discovery) of one domain, with message rates for the topics whose types dart knows.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "commands.h"
+#include "dart/core/error.h"
+#include "dart/dds/participant.h"
+#include "dart/dds/shutdown_signal.h"
+#include "dart/monitor/graph_monitor.h"
+
+namespace dart::cli {
+
+namespace {
+struct MonitorArgs {
+  int domain = -1;
+  std::string profile = "default";
+  bool once = false;
+  bool json = false;
+  double window_s = 2.0;
+  double duration_s = 0.0;
+};
+}  // namespace
+
+void AddMonitorCommand(CLI::App& app) {
+  auto args = std::make_shared<MonitorArgs>();
+  auto* cmd = app.add_subcommand("monitor", "Show the live services and the DDS graph of a domain");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default: $DART_DOMAIN or 0)");
+  cmd->add_option("--profile", args->profile,
+                  "DDS profile: default, loopback, discovery_server or FILE.xml[#name]")
+      ->capture_default_str();
+  cmd->add_flag("--once", args->once, "Listen for --window seconds, print once and exit");
+  cmd->add_flag("--json", args->json, "Print one JSON object per refresh");
+  cmd->add_option("--window", args->window_s, "Discovery window of --once, seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--duration", args->duration_s,
+                  "Without --once: stop after this many seconds (0: until Ctrl-C)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([args] {
+    const int domain = args->domain >= 0 ? args->domain : dds::DomainIdFromEnv(0);
+    dds::ShutdownSignal::Install();
+    monitor::GraphMonitor graph({.domain_id = domain, .profile = args->profile});
+    auto print = [&] {
+      const monitor::GraphSnapshot snap = graph.Snapshot();
+      if (args->json) {
+        fmt::print("{}\n", monitor::ToJson(snap).dump());
+      } else {
+        fmt::print("{}\n", monitor::ToText(snap));
+      }
+      std::fflush(stdout);
+    };
+    if (args->once) {
+      dds::ShutdownSignal::WaitFor(
+          std::chrono::milliseconds(static_cast<int64_t>(args->window_s * 1000)));
+      print();
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    while (!dds::ShutdownSignal::WaitFor(std::chrono::seconds(1))) {
+      if (!args->json) fmt::print("\033[2J\033[H");  // clear the terminal between refreshes
+      print();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (args->duration_s > 0 && elapsed >= args->duration_s) break;
+    }
+  });
+}
+
+}  // namespace dart::cli

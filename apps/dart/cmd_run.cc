@@ -1,0 +1,235 @@
+// dart run: the main job on the embedded default. It grows with the project; today it
+//   1. validates the pipeline configuration (configs/pipeline/default.yaml unless --config),
+//   2. loads the robot model and checks it against the Unitree URDF from shared/,
+//   3. imports the seed demonstrations into runs/<name>/seeds/ (50 fps, forward kinematics),
+//   4. starts the embedded services on DDS (every service in this one process), lets them
+//      exchange jobs and results, and records what the monitor sees,
+//   5. writes runs/<name>/report/metrics.json.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.h"
+#include "dart/core/config.h"
+#include "dart/core/error.h"
+#include "dart/core/log.h"
+#include "dart/core/paths.h"
+#include "dart/core/version.h"
+#include "dart/dds/demo_services.h"
+#include "dart/dds/service_runner.h"
+#include "dart/monitor/graph_monitor.h"
+#include "dart/motion/clip_io.h"
+#include "dart/motion/clip_stats.h"
+#include "dart/motion/forward_kinematics.h"
+#include "dart/motion/resample.h"
+#include "dart/robot/robot_model.h"
+#include "dart/robot/urdf_compare.h"
+
+namespace dart::cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct SeedSpec {
+  std::string name, file, task;
+  motion::ImportOptions import;
+};
+
+struct RunSpec {
+  std::string name;
+  fs::path dir;
+  std::string model;
+  std::string check_urdf;
+  std::vector<SeedSpec> seeds;
+  int domain = 0;
+  std::string profile;
+  double discovery_s = 2.0;
+};
+
+// A path under shared/ unless absolute.
+fs::path SharedPath(const std::string& file) {
+  const fs::path p(file);
+  return p.is_absolute() ? p : SharedDir() / p;
+}
+
+RunSpec ReadSpec(const Config& cfg) {
+  RunSpec spec;
+  const Config run = cfg.Section("run");
+  spec.name = run.GetString("name");
+  spec.dir = run.GetString("dir", "runs");
+  const Config robot = cfg.Section("robot");
+  spec.model = robot.GetString("model");
+  spec.check_urdf = robot.GetString("check_urdf", "");
+  for (const Config& s : cfg.Sections("seeds")) {
+    SeedSpec seed;
+    seed.name = s.GetString("name");
+    seed.file = s.GetString("file");
+    seed.task = s.GetEnum("task", {"none", "push", "kick", "handoff", "pick_place"});
+    seed.import.fps_out = s.GetDouble("fps", 50.0, Range::Between(1, 1000));
+    if (s.Has("fps_in")) seed.import.fps_in = s.GetDouble("fps_in", Range::Between(1, 1000));
+    if (s.Has("start_s")) seed.import.start_s = s.GetDouble("start_s", Range::AtLeast(0));
+    if (s.Has("end_s")) seed.import.end_s = s.GetDouble("end_s", Range::AtLeast(0));
+    s.Declare({"fps_in", "start_s", "end_s"});
+    spec.seeds.push_back(seed);
+  }
+  const Config dds = cfg.Section("dds");
+  spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
+  if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
+  spec.profile = dds.GetString("profile", "default");
+  spec.discovery_s = dds.GetDouble("discovery_s", 2.0, Range::Between(0.1, 60));
+  cfg.CheckNoUnknownKeys();
+  return spec;
+}
+
+void WriteJson(const fs::path& path, const json& value) {
+  std::ofstream out(path);
+  if (!out) Fail("{}: cannot write", path.string());
+  out << value.dump(2) << "\n";
+}
+
+json CheckRobot(const RunSpec& spec, const robot::RobotModel& model, const fs::path& report) {
+  json out = {{"model", model.path()},
+              {"total_mass_kg", model.TotalMass()},
+              {"joints", model.joints().size()}};
+  if (spec.check_urdf.empty()) return out;
+  const fs::path urdf = SharedPath(spec.check_urdf);
+  if (!fs::exists(urdf)) {
+    spdlog::warn("robot: {} not found, URDF check skipped", urdf.string());
+    out["urdf_check"] = "skipped";
+    return out;
+  }
+  const robot::UrdfComparison cmp = robot::CompareWithUrdf(model, urdf.string());
+  WriteJson(report / "robot_check.json", cmp.ToJson());
+  if (!cmp.Agrees()) {
+    Fail("robot: {} disagrees with {} in {} fields (see {})", model.path(), urdf.string(),
+         cmp.mismatches, (report / "robot_check.json").string());
+  }
+  spdlog::info("robot: {} agrees with {} ({} declared deviations, {} merged links)",
+               fs::path(model.path()).filename().string(), urdf.filename().string(),
+               cmp.declared, cmp.merged);
+  out["urdf_check"] = {{"urdf", urdf.string()},
+                       {"agrees", true},
+                       {"declared", cmp.declared},
+                       {"merged", cmp.merged}};
+  return out;
+}
+
+json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::path& seeds_dir) {
+  json out = json::array();
+  const motion::JointLimits limits = motion::G1JointLimits(model.model());
+  for (const SeedSpec& seed : spec.seeds) {
+    const fs::path source = SharedPath(seed.file);
+    motion::Clip clip = motion::ImportClip(source, seed.import, model.model());
+    clip.metadata["source"] = source.filename().string();
+    clip.metadata["task"] = seed.task;
+    const fs::path target = seeds_dir / (seed.name + ".npz");
+    motion::WriteClipNpz(clip, target);
+    const motion::ClipStats stats = motion::ComputeClipStats(clip, &limits);
+    int violations = 0;
+    for (const auto& j : stats.joints) violations += j.violation_frames > 0 ? 1 : 0;
+    json item = {{"name", seed.name},
+                 {"task", seed.task},
+                 {"file", target.string()},
+                 {"frames", stats.frames},
+                 {"fps", stats.fps},
+                 {"duration_s", stats.duration},
+                 {"root_displacement_xy_m", stats.root.displacement_xy},
+                 {"joints_outside_limits", violations}};
+    if (stats.object) {
+      item["object_displacement_xy_m"] = stats.object->displacement_xy;
+      item["object_max_z_m"] = stats.object->max_z;
+    }
+    spdlog::info("seed {}: {} frames, {:.2f} s, root moved {:.2f} m{} -> {}", seed.name,
+                 stats.frames, stats.duration, stats.root.displacement_xy,
+                 stats.object ? fmt::format(", box moved {:.2f} m", stats.object->displacement_xy)
+                              : std::string(),
+                 target.string());
+    out.push_back(item);
+  }
+  return out;
+}
+
+json RunServices(const RunSpec& spec, const fs::path& report) {
+  dds::ParticipantOptions participant;
+  participant.domain_id = spec.domain;
+  participant.profile = spec.profile;
+  participant.name = "dart run " + spec.name;
+  dds::ServiceRunner runner(participant);
+  // The services that exist so far; the pipeline's own services replace these stand-ins as
+  // later issues land (docs/architecture.md).
+  dds::ServiceOptions worker{.id = spec.name + "/evaluator-0", .kind = "echo"};
+  dds::ServiceOptions dispatcher{.id = spec.name + "/dispatcher", .kind = "probe"};
+  dds::ProbeOptions probe;
+  probe.target = worker.id;
+  runner.Add(std::make_unique<dds::EchoService>(worker));
+  runner.Add(std::make_unique<dds::ProbeService>(dispatcher, probe));
+  runner.Start();
+  monitor::MonitorOptions monitor_options;
+  monitor_options.domain_id = spec.domain;
+  monitor_options.profile = spec.profile;
+  monitor::GraphMonitor monitor(monitor_options);
+  std::this_thread::sleep_for(std::chrono::duration<double>(spec.discovery_s));
+  const monitor::GraphSnapshot snapshot = monitor.Snapshot();
+  runner.Stop();
+  const json graph = monitor::ToJson(snapshot);
+  WriteJson(report / "dds_graph.json", graph);
+  spdlog::info("dds: domain {}, {} services, {} participants, {} topics (report/dds_graph.json)",
+               spec.domain, snapshot.services.size(), snapshot.participants.size(),
+               snapshot.topics.size());
+  return {{"domain", spec.domain},
+          {"profile", spec.profile},
+          {"services", snapshot.services.size()},
+          {"topics", snapshot.topics.size()}};
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Run the main job (embedded services, one process)");
+  struct Args {
+    std::string config;
+    std::vector<std::string> overrides;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("-c,--config", args->config, "Pipeline YAML (default configs/pipeline/default.yaml)");
+  cmd->add_option("--set", args->overrides, "Override a key, e.g. --set run.name=test")
+      ->take_all();
+  cmd->callback([args] {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string file = args->config.empty()
+                                 ? ConfigPath("pipeline/default.yaml").string()
+                                 : args->config;
+    Config cfg = Config::Load(file);
+    for (const auto& o : args->overrides) cfg.ApplyOverride(o);
+    const RunSpec spec = ReadSpec(cfg);
+
+    const fs::path run_dir = spec.dir / spec.name;
+    const fs::path report = run_dir / "report";
+    for (const char* sub : {"seeds", "report", "logs", "checkpoints"}) {
+      fs::create_directories(run_dir / sub);
+    }
+    SetupLogging(spdlog::level::to_string_view(spdlog::get_level()).data(),
+                 (run_dir / "logs" / "run.log").string());
+    spdlog::info("{}: run '{}' in {} (config {})", BuildDescription(), spec.name,
+                 run_dir.string(), file);
+
+    const robot::RobotModel model = robot::RobotModel::Load(ConfigPath(spec.model).string());
+    json metrics = {{"run", spec.name}, {"config", file}, {"build", BuildDescription()}};
+    metrics["robot"] = CheckRobot(spec, model, report);
+    metrics["seeds"] = ImportSeeds(spec, model, run_dir / "seeds");
+    metrics["dds"] = RunServices(spec, report);
+    metrics["wall_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteJson(report / "metrics.json", metrics);
+    fmt::print("run '{}' done in {:.1f} s: {} seeds imported, report in {}\n", spec.name,
+               metrics["wall_s"].get<double>(), spec.seeds.size(), report.string());
+  });
+}
+
+}  // namespace dart::cli

@@ -1,0 +1,17 @@
+// The subcommands of `dart`. Each group lives in its own cmd_<name>.cc and adds itself to the
+// app through one function listed in main.cc (an explicit registry, no static initialisers).
+// A command callback throws dart::Error for user-facing failures; main prints it and exits 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace dart::cli {
+
+void AddRobotCommands(CLI::App& app);    // dart robot check|info
+void AddMotionCommands(CLI::App& app);   // dart import, dart inspect
+void AddMonitorCommand(CLI::App& app);   // dart monitor
+void AddServeCommand(CLI::App& app);     // dart serve <service>
+void AddRunCommand(CLI::App& app);       // dart run
+void AddConfigCommands(CLI::App& app);   // dart config check
+
+}  // namespace dart::cli

@@ -1,0 +1,47 @@
+// dart: one command-line program in front of the whole pipeline, the way git or ros2 front theirs.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "dart/core/blas_check.h"
+#include "dart/core/error.h"
+#include "dart/core/log.h"
+#include "dart/core/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dart: teach a Unitree G1 loco-manipulation skills from a few demonstrations "
+               "(Humanoid-DART) with services over Fast DDS.",
+               "dart"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", dart::BuildDescription());
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn or error")
+      ->capture_default_str();
+  app.parse_complete_callback([&] {
+    dart::SetupLogging(log_level);
+    dart::WarnIfSlowBlas();
+  });
+
+  // The explicit registry of subcommand groups (commands.h).
+  dart::cli::AddRunCommand(app);
+  dart::cli::AddConfigCommands(app);
+  dart::cli::AddMonitorCommand(app);
+  dart::cli::AddServeCommand(app);
+  dart::cli::AddMotionCommands(app);
+  dart::cli::AddRobotCommands(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const dart::Error& e) {
+    std::fprintf(stderr, "dart: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dart: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+# The main job on the embedded default (`dart run`). Every key is documented in
+# docs/configuration.md; `dart run --set key=value` overrides one.
+run:
+  name: default            # runs/<name>/
+  dir: runs                # relative to the working directory
+
+robot:
+  model: robots/g1_29dof.xml                     # under configs/
+  check_urdf: reference/g1/unitree_g1_29dof_rev_1_0.urdf   # under shared/; "" skips the check
+
+# Seed demonstrations imported into runs/<name>/seeds/ (resampled to 50 fps, FK filled).
+seeds:
+  - name: pick_place_omomo
+    file: data/demos/omomo_sub3_largebox_003_g1.npz   # under shared/ (or an absolute path)
+    task: pick_place
+  - name: walk_lafan1
+    file: data/demos/lafan1_g1_walk2_subject1.csv
+    task: none
+    start_s: 0.0
+    end_s: 10.0
+
+dds:
+  domain: 0               # DART_DOMAIN overrides
+  profile: loopback       # configs/dds/<profile>.xml
+  discovery_s: 2.0        # how long the monitor listens before it records the graph

@@ -1,0 +1,10 @@
+# Unit tests live in tests/unit/<library>/, multi-process tests in tests/integration/.
+foreach(group unit integration e2e)
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${group} ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/${child}/CMakeLists.txt)
+      add_subdirectory(${group}/${child})
+    endif()
+  endforeach()
+endforeach()

@@ -1,0 +1,2 @@
+dart_test(dds_test SOURCES idl_types_test.cc pubsub_test.cc service_test.cc DEPS dart::dds
+  TIMEOUT 120)
