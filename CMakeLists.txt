@@ -47,6 +47,11 @@ add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(apps)
 
+if(DART_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()
+
 if(DART_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

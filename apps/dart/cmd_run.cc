@@ -2,9 +2,12 @@
 //   1. validates the pipeline configuration (configs/pipeline/default.yaml unless --config),
 //   2. loads the robot model and checks it against the Unitree URDF from shared/,
 //   3. imports the seed demonstrations into runs/<name>/seeds/ (50 fps, forward kinematics),
-//   4. starts the embedded services on DDS (every service in this one process), lets them
+//   4. evaluates every seed in physics with the configured tracker (rollout, every fitness term,
+//      achieved goal) into runs/<name>/rollouts/ and report/eval_<seed>.json, with a picture of
+//      reference and rollout side by side (report/eval_<seed>.png),
+//   5. starts the embedded services on DDS (every service in this one process), lets them
 //      exchange jobs and results, and records what the monitor sees,
-//   5. writes runs/<name>/report/metrics.json.
+//   6. writes runs/<name>/report/metrics.json.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -21,14 +24,19 @@
 #include "dart/core/paths.h"
 #include "dart/core/version.h"
 #include "dart/dds/demo_services.h"
+#include "dart/fitness/fitness_function.h"
 #include "dart/dds/service_runner.h"
 #include "dart/monitor/graph_monitor.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/clip_stats.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/motion/resample.h"
+#include "dart/render/render_file.h"
 #include "dart/robot/robot_model.h"
 #include "dart/robot/urdf_compare.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
+#include "dart/tracking/tracker.h"
 
 namespace dart::cli {
 namespace fs = std::filesystem;
@@ -47,6 +55,8 @@ struct RunSpec {
   std::string model;
   std::string check_urdf;
   std::vector<SeedSpec> seeds;
+  std::string tracker;
+  std::string fitness_config;
   int domain = 0;
   std::string profile;
   double discovery_s = 2.0;
@@ -78,6 +88,9 @@ RunSpec ReadSpec(const Config& cfg) {
     s.Declare({"fps_in", "start_s", "end_s"});
     spec.seeds.push_back(seed);
   }
+  const Config eval = cfg.Section("eval", /*optional=*/true);
+  spec.tracker = eval.GetEnum("tracker", tracking::TrackerNames(), "playback");
+  spec.fitness_config = eval.GetString("fitness", "fitness/default.yaml");
   const Config dds = cfg.Section("dds");
   spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
   if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
@@ -155,6 +168,44 @@ json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::
   return out;
 }
 
+json EvaluateSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::path& run_dir) {
+  json out = json::array();
+  const fitness::FitnessFunction fit(
+      fitness::FitnessOptions::Load(ConfigPath(spec.fitness_config).string()));
+  fs::create_directories(run_dir / "rollouts");
+  for (const SeedSpec& seed : spec.seeds) {
+    const motion::Clip reference = motion::ReadClip(run_dir / "seeds" / (seed.name + ".npz"));
+    const auto task = tasks::LoadTask(seed.task);
+    const auto tracker = tracking::MakeTracker(spec.tracker);
+    tracking::EvalOptions options;
+    options.progress = true;
+    const tracking::EvalReport report = tracking::EvaluateReference(*task, *tracker, reference,
+                                                                    fit, options);
+    const fs::path rollout = run_dir / "rollouts" / (seed.name + ".npz");
+    motion::WriteClipNpz(report.rollout.rollout, rollout);
+    json j = report.ToJson();
+    j["seed"] = seed.name;
+    j["rollout_file"] = rollout.string();
+    WriteJson(run_dir / "report" / ("eval_" + seed.name + ".json"), j);
+    render::RenderOptions picture;
+    picture.progress = false;
+    picture.sheet_frames = 4;
+    render::RenderToFile(model, {{&reference, "reference"}, {&report.rollout.rollout, "rollout"}},
+                         run_dir / "report" / ("eval_" + seed.name + ".png"), picture);
+    spdlog::info("eval {} ({}, {}): fitness {:.4g}, tracked {:.2f} of {:.2f} s{}", seed.name,
+                 seed.task, spec.tracker, report.fitness.fitness, report.rollout.tracked_duration,
+                 reference.duration(),
+                 report.rollout.reason.empty() ? "" : " (" + report.rollout.reason + ")");
+    out.push_back({{"seed", seed.name},
+                   {"fitness", report.fitness.fitness},
+                   {"product", report.fitness.product},
+                   {"completed", report.rollout.completed},
+                   {"tracked_duration_s", report.rollout.tracked_duration},
+                   {"reason", report.rollout.reason}});
+  }
+  return out;
+}
+
 json RunServices(const RunSpec& spec, const fs::path& report) {
   dds::ParticipantOptions participant;
   participant.domain_id = spec.domain;
@@ -211,7 +262,7 @@ void AddRunCommand(CLI::App& app) {
 
     const fs::path run_dir = spec.dir / spec.name;
     const fs::path report = run_dir / "report";
-    for (const char* sub : {"seeds", "report", "logs", "checkpoints"}) {
+    for (const char* sub : {"seeds", "rollouts", "report", "logs", "checkpoints"}) {
       fs::create_directories(run_dir / sub);
     }
     SetupLogging(spdlog::level::to_string_view(spdlog::get_level()).data(),
@@ -223,6 +274,7 @@ void AddRunCommand(CLI::App& app) {
     json metrics = {{"run", spec.name}, {"config", file}, {"build", BuildDescription()}};
     metrics["robot"] = CheckRobot(spec, model, report);
     metrics["seeds"] = ImportSeeds(spec, model, run_dir / "seeds");
+    metrics["eval"] = EvaluateSeeds(spec, model, run_dir);
     metrics["dds"] = RunServices(spec, report);
     metrics["wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

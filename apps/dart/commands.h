@@ -12,6 +12,9 @@ void AddMotionCommands(CLI::App& app);   // dart import, dart inspect
 void AddMonitorCommand(CLI::App& app);   // dart monitor
 void AddServeCommand(CLI::App& app);     // dart serve <service>
 void AddRunCommand(CLI::App& app);       // dart run
+void AddEvalCommand(CLI::App& app);      // dart eval
 void AddConfigCommands(CLI::App& app);   // dart config check
+void AddRenderCommand(CLI::App& app);    // dart render
+void AddTaskCommands(CLI::App& app);     // dart tasks list|show
 
 }  // namespace dart::cli

@@ -26,7 +26,10 @@ int main(int argc, char** argv) {
 
   // The explicit registry of subcommand groups (commands.h).
   dart::cli::AddRunCommand(app);
+  dart::cli::AddEvalCommand(app);
   dart::cli::AddConfigCommands(app);
+  dart::cli::AddRenderCommand(app);
+  dart::cli::AddTaskCommands(app);
   dart::cli::AddMonitorCommand(app);
   dart::cli::AddServeCommand(app);
   dart::cli::AddMotionCommands(app);

@@ -19,6 +19,11 @@ seeds:
     start_s: 0.0
     end_s: 10.0
 
+# Every seed is tracked in MuJoCo and scored (runs/<name>/rollouts/, report/eval_<seed>.json).
+eval:
+  tracker: playback                 # a registered tracker (dart eval --help)
+  fitness: fitness/default.yaml     # under configs/
+
 dds:
   domain: 0               # DART_DOMAIN overrides
   profile: loopback       # configs/dds/<profile>.xml

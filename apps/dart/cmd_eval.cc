@@ -1,0 +1,115 @@
+// dart eval CLIP --task T --tracker NAME [-o rollout.npz] [--json]: tracks a reference in MuJoCo
+// with one tracker, scores it with the fitness product (every term reported) and reports the
+// goal the rollout reached.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "dart/core/config.h"
+#include "dart/core/error.h"
+#include "dart/core/paths.h"
+#include "dart/fitness/fitness_function.h"
+#include "dart/motion/clip_io.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
+#include "dart/tracking/tracker.h"
+
+namespace dart::cli {
+namespace {
+
+struct EvalArgs {
+  std::string clip, task = "none", tracker = "playback", output, fitness_config, tracker_config;
+  std::vector<double> box_size;
+  double box_mass = 0, box_friction = -1;
+  int start_frame = 0, max_frames = 0;
+  bool json = false, no_progress = false;
+};
+
+std::string Text(const tracking::EvalReport& r) {
+  const fitness::FitnessResult& f = r.fitness;
+  std::string out = fmt::format("task {}, tracker {}: ", r.task, r.tracker);
+  out += r.rollout.completed ? fmt::format("tracked all {:.2f} s\n", r.rollout.tracked_duration)
+                             : fmt::format("tracked {:.2f} of {:.2f} s: {}\n",
+                                           r.rollout.tracked_duration,
+                                           (r.rollout.reference_frames - 1) / f.fps, r.rollout.reason);
+  if (r.box) {
+    out += fmt::format("box {:.3f} x {:.3f} x {:.3f} m, {:.2f} kg, friction {:.2f}\n", r.box->size.x(),
+                       r.box->size.y(), r.box->size.z(), r.box->mass, r.box->friction);
+  }
+  out += fmt::format("fitness {:.4g} (gate {}{}; product {:.4g})\n", f.fitness, f.gate,
+                     f.gate_reason.empty() ? "" : ": " + f.gate_reason, f.product);
+  const auto values = f.TermValues();
+  for (size_t i = 0; i < values.size(); ++i) {
+    out += fmt::format("  R_{:<9} {:.4f}\n", fitness::kTermNames[i], values[i]);
+  }
+  if (r.achieved_goal.size() > 0) {
+    out += "achieved goal:";
+    for (int i = 0; i < r.achieved_goal.size(); ++i) out += fmt::format(" {:.3f}", r.achieved_goal[i]);
+    out += "\n";
+  } else if (!r.achieved_goal_error.empty()) {
+    out += "achieved goal: " + r.achieved_goal_error + "\n";
+  }
+  out += fmt::format("wall time {:.2f} s for {:.2f} simulated s\n", r.rollout.wall_s,
+                     r.rollout.tracked_duration);
+  return out;
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "eval", "Track a reference in MuJoCo with a tracker and score it (fitness terms, goal)");
+  auto a = std::make_shared<EvalArgs>();
+  cmd->add_option("clip", a->clip, "Reference clip (.npz at 50 fps; see dart import)")->required();
+  cmd->add_option("--task", a->task, "Task: push, kick, handoff, pick_place or none")
+      ->capture_default_str();
+  cmd->add_option("--tracker", a->tracker, "Tracker (registered: see --help of the tracking docs)")
+      ->capture_default_str();
+  cmd->add_option("--tracker-config", a->tracker_config, "YAML with the tracker's options");
+  cmd->add_option("--fitness-config", a->fitness_config,
+                  "Fitness YAML (default configs/fitness/default.yaml)");
+  cmd->add_option("-o,--output", a->output, "Write the rollout clip (.npz)");
+  cmd->add_option("--box-size", a->box_size, "Box size x y z (m), overrides task and clip")
+      ->expected(3);
+  cmd->add_option("--box-mass", a->box_mass, "Box mass (kg), overrides task and clip");
+  cmd->add_option("--box-friction", a->box_friction, "Box friction, overrides task and clip");
+  cmd->add_option("--start-frame", a->start_frame, "First reference frame to track");
+  cmd->add_option("--max-frames", a->max_frames, "Track at most this many frames (0: all)");
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
+  cmd->callback([a] {
+    const motion::Clip reference = motion::ReadClip(a->clip);
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    std::unique_ptr<tracking::Tracker> tracker =
+        a->tracker_config.empty() ? tracking::MakeTracker(a->tracker)
+                                  : tracking::MakeTracker(a->tracker, Config::Load(a->tracker_config));
+    const fitness::FitnessFunction fit(fitness::FitnessOptions::Load(
+        a->fitness_config.empty() ? ConfigPath("fitness/default.yaml").string()
+                                  : a->fitness_config));
+    tracking::EvalOptions options;
+    options.rollout.start_frame = a->start_frame;
+    options.rollout.max_frames = a->max_frames;
+    if (!a->box_size.empty()) {
+      options.box.size = Eigen::Vector3d(a->box_size[0], a->box_size[1], a->box_size[2]);
+    }
+    if (a->box_mass > 0) options.box.mass = a->box_mass;
+    if (a->box_friction >= 0) options.box.friction = a->box_friction;
+    options.progress = !a->no_progress && !a->json;
+    const tracking::EvalReport report =
+        tracking::EvaluateReference(*task, *tracker, reference, fit, options);
+    if (!a->output.empty()) motion::WriteClipNpz(report.rollout.rollout, a->output);
+    if (a->json) {
+      nlohmann::json j = report.ToJson();
+      j["clip"] = a->clip;
+      if (!a->output.empty()) j["output"] = a->output;
+      fmt::print("{}\n", j.dump(2));
+    } else {
+      fmt::print("{}", Text(report));
+      if (!a->output.empty()) fmt::print("rollout written to {}\n", a->output);
+    }
+  });
+}
+
+}  // namespace dart::cli

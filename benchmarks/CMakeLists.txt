@@ -1,0 +1,4 @@
+# Google Benchmark executables (DART_BUILD_BENCHMARKS). Each prints steps/s as items_per_second.
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE dart::sim benchmark::benchmark dart_warnings)
+target_compile_definitions(sim_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}")

@@ -1,0 +1,6 @@
+# dart::tracking: the Tracker interface, its explicit registry, the trackers, and the rollout
+# engine that runs a tracker on a reference in the scene.
+dart_library(tracking
+  SOURCES src/tracker.cc src/playback_tracker.cc src/rollout.cc src/evaluation.cc
+  DEPS dart::core dart::robot dart::motion dart::sim dart::tasks dart::fitness
+       nlohmann_json::nlohmann_json)

@@ -1,0 +1,41 @@
+// Tracker: what turns a kinematic reference into joint commands, one control step (50 Hz) at a
+// time. Every tracker (PD playback today; whole-body control and the PPO policy later) has the
+// same two calls, so the rollout engine, `dart eval` and the evaluator service never care which
+// one runs. The registry below lists every implementation explicitly (style.md).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dart/core/config.h"
+#include "dart/motion/clip.h"
+#include "dart/sim/pd_control.h"
+#include "dart/sim/scene.h"
+
+namespace dart::tracking {
+
+class Tracker {
+ public:
+  virtual ~Tracker() = default;
+  virtual std::string name() const = 0;
+
+  // Starts tracking `reference` from frame `start_frame`; the scene is already in its start
+  // state. The reference's frame rate equals the scene's control rate (the rollout checks).
+  virtual void Reset(const motion::Clip& reference, int start_frame, const sim::Scene& scene) = 0;
+
+  // The command held during the control step that moves the robot from reference frame
+  // `frame` - 1 towards `frame` (so its targets are those of `frame`), given the current state:
+  // per joint q, dq, tau, kp, kd (the unitree LowCmd fields).
+  virtual sim::PdCommand Act(const sim::Scene& scene, int frame) = 0;
+};
+
+// The names of every registered tracker, in registry order.
+std::vector<std::string> TrackerNames();
+
+// Builds the tracker `name` from its configuration section (an empty section gives its
+// defaults; unknown keys are reported). Throws dart::Error naming the nearest registered name.
+std::unique_ptr<Tracker> MakeTracker(const std::string& name, const Config& config);
+std::unique_ptr<Tracker> MakeTracker(const std::string& name);
+
+}  // namespace dart::tracking

@@ -1,0 +1,49 @@
+#include "dart/tracking/tracker.h"
+
+#include "dart/core/error.h"
+#include "dart/tracking/playback_tracker.h"
+
+namespace dart::tracking {
+namespace {
+
+struct Entry {
+  const char* name;
+  const char* summary;
+  std::unique_ptr<Tracker> (*make)(const Config& config);
+};
+
+// The registry: every tracker the project has, in one list.
+const std::vector<Entry>& Registry() {
+  static const std::vector<Entry> entries = {
+      {"playback", "PD to the reference joints with the joint table's gains (baseline)",
+       [](const Config& c) -> std::unique_ptr<Tracker> {
+         return std::make_unique<PlaybackTracker>(PlaybackOptions::FromConfig(c));
+       }},
+  };
+  return entries;
+}
+
+}  // namespace
+
+std::vector<std::string> TrackerNames() {
+  std::vector<std::string> names;
+  for (const auto& e : Registry()) names.emplace_back(e.name);
+  return names;
+}
+
+std::unique_ptr<Tracker> MakeTracker(const std::string& name, const Config& config) {
+  for (const auto& e : Registry()) {
+    if (name == e.name) return e.make(config);
+  }
+  const std::string near = NearestName(name, TrackerNames());
+  std::string known;
+  for (const auto& n : TrackerNames()) known += (known.empty() ? "" : ", ") + n;
+  Fail("unknown tracker '{}' (registered: {}){}", name, known,
+       near.empty() ? "" : fmt::format("; did you mean '{}'?", near));
+}
+
+std::unique_ptr<Tracker> MakeTracker(const std::string& name) {
+  return MakeTracker(name, Config::Parse("{}", "<defaults of tracker " + name + ">"));
+}
+
+}  // namespace dart::tracking

@@ -1,0 +1,17 @@
+# Fitness function of the evaluator (docs/fitness.md). Every key is optional; these are the
+# paper's values (Humanoid-DART, Physics-Based Motion Evaluator).
+sigma:
+  key_body_pos: 0.05   # m, R_pos: the 14 tracked bodies, positions in the root frame
+  link_vel: 1.0        # m/s, R_vel: linear velocities of the same bodies, world frame
+  root_pos: 0.05       # m, R_root,pos: pelvis position
+  root_ori: 0.4        # rad, R_root,ori: pelvis geodesic angle
+  leg_joints: 0.04     # rad, R_leg: the 12 leg joints
+  object_pose: 1.0     # R_obj: e^2 = |dp|^2 (m^2) + object_orientation_weight * angle^2 (rad^2)
+object_orientation_weight: 1.0
+time_aggregation: mean_of_kernels   # mean_of_kernels | kernel_of_mean
+key_body_frame: root                # root | world
+forward_kinematics: missing         # missing | always
+# key_bodies: [pelvis, ...]         # default: the 14 BeyondMimic bodies (TrackedBodyNames)
+contact:
+  mode: all_per_frame               # all_per_frame | per_contact
+  threshold: 0.5

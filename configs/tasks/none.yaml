@@ -1,0 +1,15 @@
+# None: plain motion tracking without an object (walks, dances). No box, no expected contacts.
+# Goal: the root's final displacement in the heading frame of the first root pose, so that
+# curriculum and relabelling also work for locomotion clips.
+#
+#   axis | meaning                            | range (m)    | bin (m)
+#   x    | root displacement, start heading x | [-5.0, 5.0]  | 0.02   (500 bins)
+#   y    | root displacement, start heading y | [-5.0, 5.0]  | 0.02   (500 bins)
+#
+# docs/tasks.md describes every key.
+task: none
+goal:
+  resolution: 0.02
+  out_of_range: clamp     # a long walk may end anywhere: bin it at the edge
+  x: {min: -5.0, max: 5.0}
+  y: {min: -5.0, max: 5.0}

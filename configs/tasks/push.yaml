@@ -1,0 +1,27 @@
+# Push: the robot pushes the box across the floor with its hands, without a grasp.
+# Goal: where the box comes to rest, in the world frame (paper, task table).
+#
+#   axis | meaning              | range (m)     | bin (m)
+#   x    | final box x in world | [-0.5, 2.5]   | 0.02   (150 bins)
+#   y    | final box y in world | [-1.8, 1.2]   | 0.02   (150 bins)
+#
+# docs/tasks.md describes every key.
+task: push
+goal:
+  resolution: 0.02        # m, default of every axis (paper: 0.02 m)
+  out_of_range: reject    # reject | clamp: what binning does with a goal outside the ranges
+  x: {min: -0.5, max: 2.5}
+  y: {min: -1.8, max: 1.2}
+seed:
+  # The seed demonstrations push the box 1-2 m from where it starts (the scene's box start).
+  goal_distance: {min: 1.0, max: 2.0}  # m, |goal - origin|
+  origin: [0.5, 0.0]
+box:
+  size: [0.32, 0.30, 0.30]  # m, full extent; fits between the G1's hands
+  mass: 2.0                 # kg
+  friction: 0.8
+contacts:
+  distance: 0.05          # m: a hand probe this close to the box surface in the reference = contact
+  pairs:
+    - {robot: left_hand, object: box, phase: near}
+    - {robot: right_hand, object: box, phase: near}

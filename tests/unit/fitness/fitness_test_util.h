@@ -1,0 +1,55 @@
+// Shared by the fitness tests: the demo clip with body states from our G1 model, the model,
+// and a check that a call throws one dart::Error holding given fragments.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dart/core/error.h"
+#include "dart/motion/clip.h"
+#include "dart/motion/clip_io.h"
+#include "dart/motion/forward_kinematics.h"
+#include "dart/robot/robot_model.h"
+
+namespace dart::fitness::testing {
+
+inline const robot::RobotModel& Robot() {
+  static const robot::RobotModel model = robot::RobotModel::Load(
+      (std::filesystem::path(DART_SOURCE_DIR) / "configs/robots/g1_29dof.xml").string());
+  return model;
+}
+
+// The shared pick-and-place demo (325 frames at 50 fps, with the box), bodies by our FK.
+inline const motion::Clip& Demo() {
+  static const motion::Clip clip = [] {
+    motion::Clip c = motion::ReadClip(std::filesystem::path(DART_SHARED_DIR) /
+                                      "data/demos/omomo_sub3_largebox_003_g1.npz");
+    motion::ComputeForwardKinematics(Robot().model(), c);
+    return c;
+  }();
+  return clip;
+}
+
+inline std::string ExpectError(const std::function<void()>& fn,
+                               const std::vector<std::string>& fragments) {
+  try {
+    fn();
+  } catch (const dart::Error& e) {
+    const std::string what = e.what();
+    for (const auto& f : fragments) {
+      EXPECT_NE(what.find(f), std::string::npos) << "message lacks '" << f << "': " << what;
+    }
+    return what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-dart exception: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
+}
+
+}  // namespace dart::fitness::testing

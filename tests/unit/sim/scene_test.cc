@@ -1,0 +1,207 @@
+// The scene: G1 from the robot file through MuJoCo's VFS, with and without the box; box values as
+// asked; state from a frame of the shared demo, velocities in MuJoCo's free-joint convention.
+#include "dart/sim/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dart/core/error.h"
+#include "test_util.h"
+
+namespace dart::sim {
+namespace {
+
+using testing::DemoPath;
+using testing::Options;
+
+TEST(Scene, LoadsWithoutBox) {
+  Scene scene(Options(false));
+  const mjModel* m = scene.model();
+  EXPECT_EQ(m->nq, 36);
+  EXPECT_EQ(m->nv, 35);
+  EXPECT_EQ(m->nu, 29);
+  EXPECT_FALSE(scene.has_box());
+  EXPECT_EQ(scene.ids().box_body, -1);
+  EXPECT_EQ(scene.ids().root_qpos, 0);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.005);
+  EXPECT_EQ(m->opt.integrator, mjINT_IMPLICIT);
+  EXPECT_EQ(scene.joints().size(), 29);
+  EXPECT_NEAR(mj_getTotalmass(m), 33.341, 1e-3);
+  // Default pose: pelvis at the numerics' height.
+  EXPECT_DOUBLE_EQ(scene.data()->qpos[2], 0.7585);
+  EXPECT_DOUBLE_EQ(scene.data()->qpos[scene.joints().Get("left_knee_joint").qpos_adr], 0.669);
+}
+
+TEST(Scene, DefaultBoxHasTheAskedValues) {
+  Scene scene(Options(true));
+  const mjModel* m = scene.model();
+  ASSERT_TRUE(scene.has_box());
+  EXPECT_EQ(m->nq, 43);
+  EXPECT_EQ(m->nv, 41);
+  const int g = scene.ids().box_geom;
+  const int b = scene.ids().box_body;
+  EXPECT_EQ(m->geom_bodyid[g], b);
+  EXPECT_EQ(m->geom_type[g], mjGEOM_BOX);
+  EXPECT_NEAR(m->geom_size[3 * g + 0], 0.16, 1e-12);  // half of 0.32
+  EXPECT_NEAR(m->geom_size[3 * g + 1], 0.15, 1e-12);
+  EXPECT_NEAR(m->geom_size[3 * g + 2], 0.15, 1e-12);
+  EXPECT_NEAR(m->body_mass[b], 2.0, 1e-9);
+  EXPECT_NEAR(m->geom_friction[3 * g], 0.8, 1e-12);
+  EXPECT_EQ(m->geom_condim[g], 4);
+  EXPECT_EQ(m->geom_contype[g], 1);
+  EXPECT_EQ(m->geom_conaffinity[g], 3);
+  // Inertia of a solid box: m (b^2 + c^2) / 12 about x.
+  EXPECT_NEAR(m->body_inertia[3 * b], 2.0 * (0.30 * 0.30 + 0.30 * 0.30) / 12, 1e-9);
+  EXPECT_EQ(scene.ids().box_qpos, 36);
+  EXPECT_EQ(scene.ids().box_dof, 35);
+  EXPECT_DOUBLE_EQ(scene.data()->qpos[36], 1.0);  // box_pos x
+  // Total: robot + box.
+  EXPECT_NEAR(mj_getTotalmass(m), 33.341 + 2.0, 1e-3);
+}
+
+TEST(Scene, GeomRolesAndMove) {
+  Scene scene(Options(true));
+  const SceneIds& ids = scene.ids();
+  EXPECT_EQ(scene.role(ids.floor_geom), GeomRole::kFloor);
+  EXPECT_EQ(scene.role(ids.box_geom), GeomRole::kBox);
+  EXPECT_EQ(scene.role(ids.left_foot_geom), GeomRole::kLeftFoot);
+  EXPECT_EQ(scene.role(ids.right_foot_geom), GeomRole::kRightFoot);
+  EXPECT_EQ(scene.role(ids.left_hand_geom), GeomRole::kLeftHand);
+  EXPECT_EQ(scene.role(ids.right_hand_geom), GeomRole::kRightHand);
+  EXPECT_EQ(scene.role(scene.GeomId("left_wrist_collision")), GeomRole::kLeftHand);  // pitch link
+  EXPECT_EQ(scene.role(scene.GeomId("right_wrist_collision")), GeomRole::kRightHand);
+  EXPECT_EQ(scene.role(scene.GeomId("left_shin_collision")), GeomRole::kRobotOther);
+  EXPECT_EQ(scene.role(scene.GeomId("pelvis_collision")), GeomRole::kRobotOther);
+  try {
+    scene.GeomId("left_hand_colision");
+    FAIL() << "expected dart::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean \"left_hand_collision\""), std::string::npos)
+        << e.what();
+  }
+  scene.SetBoxPose({0.5, 0.2, 0.3},
+                   Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
+  EXPECT_NEAR((scene.BodyPos(ids.box_body) - Eigen::Vector3d(0.5, 0.2, 0.3)).norm(), 0, 1e-12);
+  EXPECT_NEAR(scene.data()->qpos[ids.box_qpos + 6], std::sin(0.15), 1e-12);
+  EXPECT_THROW(Scene(Options(false)).SetBoxPose({0, 0, 0}), Error);
+  const mjModel* m = scene.model();
+  Scene moved = std::move(scene);
+  EXPECT_EQ(moved.model(), m);
+  EXPECT_TRUE(moved.Step(PdCommand::HoldDefault(moved.joints())).status.ok());
+}
+
+TEST(Scene, BoxOptionsOverride) {
+  SceneOptions o = Options(true);
+  o.box_size = {0.4, 0.2, 0.1};
+  o.box_mass = 5.5;
+  o.box_friction = 0.3;
+  o.box_condim = 3;
+  Scene scene(o);
+  const mjModel* m = scene.model();
+  const int g = scene.ids().box_geom;
+  EXPECT_NEAR(m->geom_size[3 * g + 0], 0.2, 1e-12);
+  EXPECT_NEAR(m->geom_size[3 * g + 1], 0.1, 1e-12);
+  EXPECT_NEAR(m->geom_size[3 * g + 2], 0.05, 1e-12);
+  EXPECT_NEAR(m->body_mass[scene.ids().box_body], 5.5, 1e-9);
+  EXPECT_NEAR(m->geom_friction[3 * g], 0.3, 1e-12);
+  EXPECT_EQ(m->geom_condim[g], 3);
+}
+
+TEST(Scene, OptionsFromConfig) {
+  const Config c = Config::Parse(
+      "box_size: [0.5, 0.4, 0.3]\nbox_mass: 3\nbox_friction: 1.1\ndecimation: 2\n", "<test>");
+  const SceneOptions o = SceneOptions::FromConfig(c);
+  c.CheckNoUnknownKeys();
+  EXPECT_DOUBLE_EQ(o.box_size.y(), 0.4);
+  EXPECT_DOUBLE_EQ(o.box_mass, 3.0);
+  EXPECT_DOUBLE_EQ(o.box_friction, 1.1);
+  EXPECT_EQ(o.decimation, 2);
+  EXPECT_DOUBLE_EQ(o.timestep, 0.005);  // untouched default
+  const Config bad = Config::Parse("box_mass: -1\n", "<test>");
+  EXPECT_THROW(SceneOptions::FromConfig(bad), Error);
+}
+
+TEST(Scene, MissingRobotFileNamesIt) {
+  SceneOptions o = Options(true);
+  o.robot_file = "/nonexistent/g1.xml";
+  try {
+    Scene scene(o);
+    FAIL() << "expected dart::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/g1.xml"), std::string::npos) << e.what();
+  }
+  o = Options(true);
+  o.box_mass = 0;
+  EXPECT_THROW(Scene{o}, Error);
+}
+
+TEST(Scene, SetStateReproducesTheDemoFrame) {
+  const motion::Clip clip = motion::ReadClip(DemoPath());
+  ASSERT_TRUE(clip.has_object());
+  Scene scene(Options(true));
+  for (int frame : {0, 100, clip.frames() - 1}) {
+    scene.SetState(clip, frame);
+    ASSERT_TRUE(scene.status().ok()) << scene.status().message;
+    const mjData* d = scene.data();
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(d->qpos[k], clip.root_pos(frame, k));
+    const Eigen::Quaterniond q = clip.RootQuat(frame).normalized();
+    EXPECT_NEAR(d->qpos[3], q.w(), 1e-12);
+    EXPECT_NEAR(d->qpos[4], q.x(), 1e-12);
+    EXPECT_NEAR(d->qpos[5], q.y(), 1e-12);
+    EXPECT_NEAR(d->qpos[6], q.z(), 1e-12);
+    for (const robot::JointInfo& j : scene.joints()) {
+      EXPECT_DOUBLE_EQ(d->qpos[j.qpos_adr], clip.joint_pos(frame, j.index)) << j.name;
+    }
+    const int b = scene.ids().box_qpos;
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(d->qpos[b + k], clip.object_pos(frame, k));
+    EXPECT_NEAR(scene.time(), frame / clip.fps, 1e-12);
+    // mj_forward ran: the pelvis body is where the root is.
+    EXPECT_NEAR((scene.BodyPos(scene.ids().bodies.pelvis) - clip.RootPos(frame)).norm(), 0, 1e-9);
+  }
+  EXPECT_THROW(scene.SetState(clip, clip.frames()), Error);
+  EXPECT_THROW(scene.SetState(clip, -1), Error);
+}
+
+// In a two-frame slice the velocity at frame 0 is the forward difference, so integrating qpos by
+// qvel over one clip period must land on frame 1. For the free joints' quaternions that holds
+// exactly only if the angular velocity is in the body frame, as MuJoCo's free joint expects
+// (mj_integratePos: q <- q * exp(w dt / 2)).
+TEST(Scene, SetStateVelocitiesFollowTheFreeJointConvention) {
+  const motion::Clip clip = motion::ReadClip(DemoPath());
+  Scene scene(Options(true));
+  const mjModel* m = scene.model();
+  double max_ang = 0.0, max_box_ang = 0.0;
+  for (int frame : {0, 60, 150, 200, 250}) {
+    const motion::Clip pair = motion::SliceFrames(clip, frame, frame + 2);
+    scene.SetState(pair, 0);
+    std::vector<mjtNum> qpos(scene.data()->qpos, scene.data()->qpos + m->nq);
+    const std::vector<mjtNum> qvel(scene.data()->qvel, scene.data()->qvel + m->nv);
+    mj_integratePos(m, qpos.data(), qvel.data(), 1.0 / clip.fps);
+    scene.SetState(pair, 1);
+    const mjData* d = scene.data();
+    for (int k = 0; k < 7; ++k) EXPECT_NEAR(qpos[k], d->qpos[k], 1e-9) << "root " << k;
+    const int b = scene.ids().box_qpos;
+    for (int k = 0; k < 7; ++k) EXPECT_NEAR(qpos[b + k], d->qpos[b + k], 1e-9) << "box " << k;
+    for (const robot::JointInfo& j : scene.joints()) {
+      EXPECT_NEAR(qpos[j.qpos_adr], d->qpos[j.qpos_adr], 1e-9) << j.name;
+    }
+    max_ang = std::max(max_ang, Eigen::Map<const Eigen::Vector3d>(qvel.data() + 3).norm());
+    max_box_ang =
+        std::max(max_box_ang,
+                 Eigen::Map<const Eigen::Vector3d>(qvel.data() + scene.ids().box_dof + 3).norm());
+  }
+  // The root and the box do turn: the check is not vacuous.
+  EXPECT_GT(max_ang, 0.05);
+  std::printf("max root angular speed %.3f rad/s, box %.3f rad/s\n", max_ang, max_box_ang);
+}
+
+TEST(Scene, SetStateRejectsABadClip) {
+  motion::Clip clip = motion::ReadClip(DemoPath());
+  clip.joint_pos.conservativeResize(Eigen::NoChange, 28);
+  Scene scene(Options(true));
+  EXPECT_THROW(scene.SetState(clip, 0), Error);
+}
+
+}  // namespace
+}  // namespace dart::sim

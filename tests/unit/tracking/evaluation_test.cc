@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include "dart/core/error.h"
+#include "dart/motion/clip_io.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
+#include "dart/tracking/playback_tracker.h"
+
+namespace dart::tracking {
+namespace {
+
+motion::Clip DemoClip() {
+  return motion::ReadClip(DART_SHARED_DIR "/data/demos/omomo_sub3_largebox_003_g1.npz");
+}
+
+motion::Clip StandingClip(int frames) {
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  const Eigen::VectorXd qpos = robot.DefaultQpos();
+  motion::Clip clip;
+  clip.fps = 50;
+  clip.root_pos.resize(frames, 3);
+  clip.root_quat.resize(frames, 4);
+  clip.joint_pos.resize(frames, 29);
+  for (int t = 0; t < frames; ++t) {
+    clip.root_pos.row(t) = qpos.segment<3>(0).transpose();
+    clip.root_quat.row(t) = qpos.segment<4>(3).transpose();
+    clip.joint_pos.row(t) = qpos.segment<29>(7).transpose();
+  }
+  return clip;
+}
+
+// Playback of the demo falls: the gate zeroes the fitness, every term is still reported, the
+// achieved goal has one value per task axis and the box is the task's.
+TEST(Evaluation, FallingRolloutIsGatedAndFullyReported) {
+  const auto task = tasks::LoadTask("pick_place");
+  PlaybackTracker tracker;
+  const fitness::FitnessFunction fit;
+  const EvalReport r = EvaluateReference(*task, tracker, DemoClip(), fit);
+  EXPECT_TRUE(r.rollout.fell);
+  EXPECT_EQ(r.fitness.fitness, 0.0);
+  EXPECT_EQ(r.fitness.gate, 0.0);
+  EXPECT_NE(r.fitness.gate_reason.find("fall"), std::string::npos) << r.fitness.gate_reason;
+  EXPECT_EQ(r.fitness.frames_used, r.rollout.frames);
+  for (double v : r.fitness.TermValues()) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  EXPECT_EQ(r.achieved_goal.size(), task->dims());
+  ASSERT_TRUE(r.box.has_value());
+  EXPECT_EQ(r.box->mass, task->spec().box->mass);
+  EXPECT_EQ(r.rollout.rollout.metadata.at("task"), "pick_place");
+  const nlohmann::json j = r.ToJson();
+  EXPECT_EQ(j["fitness"]["fitness"].get<double>(), 0.0);
+  EXPECT_TRUE(j["rollout"]["fell"].get<bool>());
+}
+
+// A stiff tracker standing still passes the gate with a positive fitness.
+TEST(Evaluation, StandingRolloutPassesTheGate) {
+  const auto task = tasks::LoadTask("none");
+  PlaybackOptions stiff;
+  stiff.kp_scale = 10;
+  PlaybackTracker tracker(stiff);
+  const fitness::FitnessFunction fit;
+  const EvalReport r = EvaluateReference(*task, tracker, StandingClip(101), fit);
+  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+  EXPECT_EQ(r.fitness.gate, 1.0);
+  EXPECT_GT(r.fitness.fitness, 0.0);
+  EXPECT_FALSE(r.box.has_value());
+  EXPECT_EQ(r.achieved_goal.size(), task->dims());
+}
+
+// Box overrides beat the clip's metadata, which beats the task's config.
+TEST(Evaluation, BoxPrecedence) {
+  const auto task = tasks::LoadTask("push");
+  motion::Clip clip = DemoClip();
+  EXPECT_EQ(ResolveBox(*task, clip, {}).mass, task->spec().box->mass);
+  clip.metadata["object_mass"] = "3.5";
+  clip.metadata["object_size"] = "0.3 0.3 0.25";
+  tasks::BoxSpec box = ResolveBox(*task, clip, {});
+  EXPECT_EQ(box.mass, 3.5);
+  EXPECT_EQ(box.size.z(), 0.25);
+  BoxOverrides overrides;
+  overrides.mass = 1.0;
+  EXPECT_EQ(ResolveBox(*task, clip, overrides).mass, 1.0);
+  clip.metadata["object_size"] = "0.3 big";
+  EXPECT_THROW(ResolveBox(*task, clip, {}), Error);
+}
+
+TEST(Evaluation, BoxTaskNeedsAnObject) {
+  const auto task = tasks::LoadTask("push");
+  PlaybackTracker tracker;
+  const fitness::FitnessFunction fit;
+  try {
+    EvaluateReference(*task, tracker, StandingClip(10), fit);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("has no object pose"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dart::tracking

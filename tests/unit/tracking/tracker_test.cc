@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include "dart/core/error.h"
+#include "dart/motion/clip_io.h"
+#include "dart/motion/forward_kinematics.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tracking/rollout.h"
+#include "dart/tracking/tracker.h"
+
+namespace dart::tracking {
+namespace {
+
+motion::Clip DemoClip() {
+  return motion::ReadClip(DART_SHARED_DIR "/data/demos/omomo_sub3_largebox_003_g1.npz");
+}
+
+// Every registered tracker runs on a short real clip and returns well-formed commands and a
+// well-formed rollout (style.md: one test that runs them all).
+TEST(TrackerRegistry, EveryTrackerRunsOnAShortClip) {
+  const motion::Clip demo = DemoClip();
+  ASSERT_FALSE(TrackerNames().empty());
+  for (const std::string& name : TrackerNames()) {
+    SCOPED_TRACE(name);
+    sim::Scene scene;
+    std::unique_ptr<Tracker> tracker = MakeTracker(name);
+    EXPECT_EQ(tracker->name(), name);
+    RolloutOptions options;
+    options.max_frames = 25;
+    const RolloutResult r = RunRollout(scene, *tracker, demo, options);
+    EXPECT_GE(r.frames, 2);
+    EXPECT_LE(r.frames, 25);
+    EXPECT_EQ(r.rollout.frames(), r.frames);
+    EXPECT_EQ(r.rollout.joint_pos.cols(), 29);
+    EXPECT_EQ(r.rollout.contacts.cols(), static_cast<int>(RolloutContactNames().size()));
+    EXPECT_TRUE(r.rollout.has_object());
+    EXPECT_TRUE(r.rollout.joint_pos.allFinite());
+    EXPECT_TRUE(r.sim_status.ok()) << r.sim_status.message;
+  }
+}
+
+TEST(TrackerRegistry, UnknownNameSuggestsNearest) {
+  try {
+    MakeTracker("playbak");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'playback'?"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TrackerRegistry, UnknownConfigKeyIsReported) {
+  const Config cfg = Config::Parse("kp_scal: 2\n", "tracker.yaml");
+  try {
+    MakeTracker("playback", cfg);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'kp_scale'?"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dart::tracking
