@@ -2,3 +2,6 @@
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE dart::sim benchmark::benchmark dart_warnings)
 target_compile_definitions(sim_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}")
+
+add_executable(rollout_bench rollout_bench.cc)
+target_link_libraries(rollout_bench PRIVATE dart::tracking benchmark::benchmark dart_warnings)

@@ -79,7 +79,8 @@ TEST(Rollout, StiffPlaybackStandsRealGainsFall) {
   }
 }
 
-// PD playback of the shared demo with the real gains falls early (facts.md: after about 1.2 s).
+// PD playback of the shared demo with the real gains falls early (facts.md: after about 1.2 s),
+// without a simulation error although the demo's box starts 7 cm in the floor.
 TEST(Rollout, PlaybackOfTheDemoFallsEarlyAndSaysWhy) {
   const motion::Clip demo = DemoClip();
   sim::Scene scene;
@@ -87,9 +88,10 @@ TEST(Rollout, PlaybackOfTheDemoFallsEarlyAndSaysWhy) {
   const RolloutResult r = RunRollout(scene, tracker, demo);
   EXPECT_TRUE(r.fell);
   EXPECT_FALSE(r.completed);
-  EXPECT_LT(r.tracked_duration, 4.0);
-  EXPECT_GT(r.tracked_duration, 0.2);
-  EXPECT_FALSE(r.reason.empty());
+  EXPECT_TRUE(r.sim_status.ok()) << r.sim_status.message;
+  EXPECT_GT(r.tracked_duration, 0.5);
+  EXPECT_LT(r.tracked_duration, 2.5);
+  EXPECT_NE(r.reason.find("the reference"), std::string::npos) << r.reason;
   std::printf("playback on the demo: %s (tracked %.2f s of %.2f s)\n", r.reason.c_str(),
               r.tracked_duration, demo.duration());
 }
