@@ -1,7 +1,8 @@
 // dart run: the main job on the embedded default. It grows with the project; today it
 //   1. validates the pipeline configuration (configs/pipeline/default.yaml unless --config),
 //   2. loads the robot model and checks it against the Unitree URDF from shared/,
-//   3. imports the seed demonstrations into runs/<name>/seeds/ (50 fps, forward kinematics),
+//   3. imports the seed demonstrations into runs/<name>/seeds/ (50 fps, forward kinematics) and
+//      scores their feasibility without simulation (report/feasibility_<seed>.json),
 //   4. evaluates every seed in physics with the configured tracker (rollout, every fitness term,
 //      achieved goal) into runs/<name>/rollouts/ and report/eval_<seed>.json, with a picture of
 //      reference and rollout side by side (report/eval_<seed>.png),
@@ -24,6 +25,7 @@
 #include "dart/core/paths.h"
 #include "dart/core/version.h"
 #include "dart/dds/demo_services.h"
+#include "dart/feasibility/clip_feasibility.h"
 #include "dart/fitness/fitness_function.h"
 #include "dart/dds/service_runner.h"
 #include "dart/monitor/graph_monitor.h"
@@ -144,6 +146,10 @@ json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::
     const fs::path target = seeds_dir / (seed.name + ".npz");
     motion::WriteClipNpz(clip, target);
     const motion::ClipStats stats = motion::ComputeClipStats(clip, &limits);
+    const feasibility::FeasibilityReport feasible =
+        feasibility::ScoreClip(clip, model, feasibility::FeasibilityOptions{}, target.string());
+    WriteJson(seeds_dir.parent_path() / "report" / ("feasibility_" + seed.name + ".json"),
+              feasible.ToJson(/*per_frame=*/false));
     int violations = 0;
     for (const auto& j : stats.joints) violations += j.violation_frames > 0 ? 1 : 0;
     json item = {{"name", seed.name},
@@ -153,16 +159,19 @@ json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::
                  {"fps", stats.fps},
                  {"duration_s", stats.duration},
                  {"root_displacement_xy_m", stats.root.displacement_xy},
-                 {"joints_outside_limits", violations}};
+                 {"joints_outside_limits", violations},
+                 {"infeasible_fraction", feasible.summary.InfeasibleFraction()},
+                 {"zmp_outside_fraction", feasible.summary.ZmpOutsideFraction()}};
     if (stats.object) {
       item["object_displacement_xy_m"] = stats.object->displacement_xy;
       item["object_max_z_m"] = stats.object->max_z;
     }
-    spdlog::info("seed {}: {} frames, {:.2f} s, root moved {:.2f} m{} -> {}", seed.name,
-                 stats.frames, stats.duration, stats.root.displacement_xy,
+    spdlog::info("seed {}: {} frames, {:.2f} s, root moved {:.2f} m{}, ZMP outside the support in "
+                 "{:.0f} % of frames -> {}",
+                 seed.name, stats.frames, stats.duration, stats.root.displacement_xy,
                  stats.object ? fmt::format(", box moved {:.2f} m", stats.object->displacement_xy)
                               : std::string(),
-                 target.string());
+                 100 * feasible.summary.ZmpOutsideFraction(), target.string());
     out.push_back(item);
   }
   return out;

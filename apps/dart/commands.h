@@ -16,5 +16,6 @@ void AddEvalCommand(CLI::App& app);      // dart eval
 void AddConfigCommands(CLI::App& app);   // dart config check
 void AddRenderCommand(CLI::App& app);    // dart render
 void AddTaskCommands(CLI::App& app);     // dart tasks list|show
+void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
 
 }  // namespace dart::cli

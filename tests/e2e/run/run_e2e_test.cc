@@ -1,0 +1,85 @@
+// `dart run` on configs/pipeline/default.yaml, as README's main-job command runs it, into a
+// temporary run folder on its own DDS domain: every stage leaves its files and the metrics say
+// what happened.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+TEST(DartRun, DefaultPipelineWritesEveryStage) {
+  const fs::path dir = fs::temp_directory_path() / ("dart_run_e2e_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const int domain = static_cast<int>(getpid() % 90) + 30;
+  const std::string command = std::string(DART_BIN) + " run --set run.name=e2e --set run.dir=" +
+                              dir.string() + " --set dds.domain=" + std::to_string(domain) +
+                              " > " + (dir.string() + ".log") + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir.string() << ".log";
+
+  const fs::path run = dir / "e2e";
+  const nlohmann::json metrics = ReadJson(run / "report" / "metrics.json");
+  EXPECT_EQ(metrics["run"], "e2e");
+  EXPECT_TRUE(metrics["robot"]["urdf_check"]["agrees"].get<bool>());
+  ASSERT_EQ(metrics["seeds"].size(), 2u);
+  for (const auto& seed : metrics["seeds"]) {
+    const std::string name = seed["name"];
+    EXPECT_TRUE(fs::exists(run / "seeds" / (name + ".npz"))) << name;
+    EXPECT_TRUE(fs::exists(run / "report" / ("feasibility_" + name + ".json"))) << name;
+    EXPECT_DOUBLE_EQ(seed["fps"].get<double>(), 50.0);
+    EXPECT_GT(seed["frames"].get<int>(), 300);
+    EXPECT_GT(seed["zmp_outside_fraction"].get<double>(), 0.0) << name;
+  }
+  ASSERT_EQ(metrics["eval"].size(), 2u);
+  for (const auto& eval : metrics["eval"]) {
+    const std::string name = eval["seed"];
+    EXPECT_TRUE(fs::exists(run / "rollouts" / (name + ".npz"))) << name;
+    EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
+    const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
+    EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
+    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 0.0);
+  }
+  // The embedded services exchanged jobs and the monitor saw both and their topics.
+  EXPECT_EQ(metrics["dds"]["services"].get<int>(), 2);
+  const nlohmann::json graph = ReadJson(run / "report" / "dds_graph.json");
+  bool jobs = false, results = false;
+  for (const auto& topic : graph["topics"]) {
+    jobs |= topic["name"] == "dart/eval/jobs";
+    results |= topic["name"] == "dart/eval/results";
+  }
+  EXPECT_TRUE(jobs && results) << graph.dump(2);
+  EXPECT_TRUE(fs::exists(run / "logs" / "run.log"));
+  fs::remove_all(dir);
+  fs::remove(dir.string() + ".log");
+}
+
+// A typo in the pipeline config stops the job before it does anything, naming the key.
+TEST(DartRun, UnknownKeyIsReportedWithTheNearestKey) {
+  const fs::path log = fs::temp_directory_path() / ("dart_run_e2e_bad_" + std::to_string(getpid()));
+  const std::string command = std::string(DART_BIN) +
+                              " run --set dds.profle=loopback --set run.dir=/nonexistent-dart > " +
+                              log.string() + " 2>&1";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  std::ifstream in(log);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  EXPECT_NE(text.find("unknown key 'dds.profle'; did you mean 'dds.profile'?"), std::string::npos)
+      << text;
+  EXPECT_FALSE(fs::exists("/nonexistent-dart"));
+  fs::remove(log);
+}
+
+}  // namespace
