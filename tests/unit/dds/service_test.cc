@@ -182,7 +182,8 @@ TEST(ServiceRunner, EmbeddedEchoAndProbeExchangeJobs) {
     std::this_thread::sleep_for(milliseconds(100));
     watcher.WaitForHeartbeats("probe-a", 1, milliseconds(100));
     try {
-      for (const auto& c : watcher.Last("probe-a").counters()) {
+      const dart::msg::ServiceStatus last = watcher.Last("probe-a");  // keep it alive
+      for (const auto& c : last.counters()) {
         if (c.name() == "results_received" && c.value() >= 3) got = true;
       }
     } catch (const std::out_of_range&) {
