@@ -30,13 +30,14 @@ struct EvalArgs {
 std::string Text(const tracking::EvalReport& r) {
   const fitness::FitnessResult& f = r.fitness;
   std::string out = fmt::format("task {}, tracker {}: ", r.task, r.tracker);
-  out += r.rollout.completed ? fmt::format("tracked all {:.2f} s\n", r.rollout.tracked_duration)
-                             : fmt::format("tracked {:.2f} of {:.2f} s: {}\n",
-                                           r.rollout.tracked_duration,
-                                           (r.rollout.reference_frames - 1) / f.fps, r.rollout.reason);
+  out += r.rollout.completed
+             ? fmt::format("tracked all {:.2f} s\n", r.rollout.tracked_duration)
+             : fmt::format("tracked {:.2f} of {:.2f} s: {}\n", r.rollout.tracked_duration,
+                           (r.rollout.reference_frames - 1) / f.fps, r.rollout.reason);
   if (r.box) {
-    out += fmt::format("box {:.3f} x {:.3f} x {:.3f} m, {:.2f} kg, friction {:.2f}\n", r.box->size.x(),
-                       r.box->size.y(), r.box->size.z(), r.box->mass, r.box->friction);
+    out +=
+        fmt::format("box {:.3f} x {:.3f} x {:.3f} m, {:.2f} kg, friction {:.2f}\n", r.box->size.x(),
+                    r.box->size.y(), r.box->size.z(), r.box->mass, r.box->friction);
   }
   out += fmt::format("fitness {:.4g} (gate {}{}; product {:.4g})\n", f.fitness, f.gate,
                      f.gate_reason.empty() ? "" : ": " + f.gate_reason, f.product);
@@ -46,7 +47,8 @@ std::string Text(const tracking::EvalReport& r) {
   }
   if (r.achieved_goal.size() > 0) {
     out += "achieved goal:";
-    for (int i = 0; i < r.achieved_goal.size(); ++i) out += fmt::format(" {:.3f}", r.achieved_goal[i]);
+    for (int i = 0; i < r.achieved_goal.size(); ++i)
+      out += fmt::format(" {:.3f}", r.achieved_goal[i]);
     out += "\n";
   } else if (!r.achieved_goal_error.empty()) {
     out += "achieved goal: " + r.achieved_goal_error + "\n";
@@ -83,8 +85,9 @@ void AddEvalCommand(CLI::App& app) {
     const motion::Clip reference = motion::ReadClip(a->clip);
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
     std::unique_ptr<tracking::Tracker> tracker =
-        a->tracker_config.empty() ? tracking::MakeTracker(a->tracker)
-                                  : tracking::MakeTracker(a->tracker, Config::Load(a->tracker_config));
+        a->tracker_config.empty()
+            ? tracking::MakeTracker(a->tracker)
+            : tracking::MakeTracker(a->tracker, Config::Load(a->tracker_config));
     const fitness::FitnessFunction fit(fitness::FitnessOptions::Load(
         a->fitness_config.empty() ? ConfigPath("fitness/default.yaml").string()
                                   : a->fitness_config));

@@ -25,9 +25,9 @@
 #include "dart/core/paths.h"
 #include "dart/core/version.h"
 #include "dart/dds/demo_services.h"
+#include "dart/dds/service_runner.h"
 #include "dart/feasibility/clip_feasibility.h"
 #include "dart/fitness/fitness_function.h"
-#include "dart/dds/service_runner.h"
 #include "dart/monitor/graph_monitor.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/clip_stats.h"
@@ -126,8 +126,8 @@ json CheckRobot(const RunSpec& spec, const robot::RobotModel& model, const fs::p
          cmp.mismatches, (report / "robot_check.json").string());
   }
   spdlog::info("robot: {} agrees with {} ({} declared deviations, {} merged links)",
-               fs::path(model.path()).filename().string(), urdf.filename().string(),
-               cmp.declared, cmp.merged);
+               fs::path(model.path()).filename().string(), urdf.filename().string(), cmp.declared,
+               cmp.merged);
   out["urdf_check"] = {{"urdf", urdf.string()},
                        {"agrees", true},
                        {"declared", cmp.declared},
@@ -166,12 +166,13 @@ json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::
       item["object_displacement_xy_m"] = stats.object->displacement_xy;
       item["object_max_z_m"] = stats.object->max_z;
     }
-    spdlog::info("seed {}: {} frames, {:.2f} s, root moved {:.2f} m{}, ZMP outside the support in "
-                 "{:.0f} % of frames -> {}",
-                 seed.name, stats.frames, stats.duration, stats.root.displacement_xy,
-                 stats.object ? fmt::format(", box moved {:.2f} m", stats.object->displacement_xy)
-                              : std::string(),
-                 100 * feasible.summary.ZmpOutsideFraction(), target.string());
+    spdlog::info(
+        "seed {}: {} frames, {:.2f} s, root moved {:.2f} m{}, ZMP outside the support in "
+        "{:.0f} % of frames -> {}",
+        seed.name, stats.frames, stats.duration, stats.root.displacement_xy,
+        stats.object ? fmt::format(", box moved {:.2f} m", stats.object->displacement_xy)
+                     : std::string(),
+        100 * feasible.summary.ZmpOutsideFraction(), target.string());
     out.push_back(item);
   }
   return out;
@@ -188,8 +189,8 @@ json EvaluateSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs
     const auto tracker = tracking::MakeTracker(spec.tracker);
     tracking::EvalOptions options;
     options.progress = true;
-    const tracking::EvalReport report = tracking::EvaluateReference(*task, *tracker, reference,
-                                                                    fit, options);
+    const tracking::EvalReport report =
+        tracking::EvaluateReference(*task, *tracker, reference, fit, options);
     const fs::path rollout = run_dir / "rollouts" / (seed.name + ".npz");
     motion::WriteClipNpz(report.rollout.rollout, rollout);
     json j = report.ToJson();
@@ -257,14 +258,13 @@ void AddRunCommand(CLI::App& app) {
     std::vector<std::string> overrides;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("-c,--config", args->config, "Pipeline YAML (default configs/pipeline/default.yaml)");
-  cmd->add_option("--set", args->overrides, "Override a key, e.g. --set run.name=test")
-      ->take_all();
+  cmd->add_option("-c,--config", args->config,
+                  "Pipeline YAML (default configs/pipeline/default.yaml)");
+  cmd->add_option("--set", args->overrides, "Override a key, e.g. --set run.name=test")->take_all();
   cmd->callback([args] {
     const auto start = std::chrono::steady_clock::now();
-    const std::string file = args->config.empty()
-                                 ? ConfigPath("pipeline/default.yaml").string()
-                                 : args->config;
+    const std::string file =
+        args->config.empty() ? ConfigPath("pipeline/default.yaml").string() : args->config;
     Config cfg = Config::Load(file);
     for (const auto& o : args->overrides) cfg.ApplyOverride(o);
     const RunSpec spec = ReadSpec(cfg);
@@ -276,8 +276,8 @@ void AddRunCommand(CLI::App& app) {
     }
     SetupLogging(spdlog::level::to_string_view(spdlog::get_level()).data(),
                  (run_dir / "logs" / "run.log").string());
-    spdlog::info("{}: run '{}' in {} (config {})", BuildDescription(), spec.name,
-                 run_dir.string(), file);
+    spdlog::info("{}: run '{}' in {} (config {})", BuildDescription(), spec.name, run_dir.string(),
+                 file);
 
     const robot::RobotModel model = robot::RobotModel::Load(ConfigPath(spec.model).string());
     json metrics = {{"run", spec.name}, {"config", file}, {"build", BuildDescription()}};

@@ -135,8 +135,8 @@ nlohmann::json EvalReport::ToJson() const {
                   {"max_saturated_joints", rollout.max_saturated},
                   {"wall_s", rollout.wall_s}};
   j["fitness"] = fitness::ToJson(fitness);
-  j["achieved_goal"] = std::vector<double>(achieved_goal.data(),
-                                           achieved_goal.data() + achieved_goal.size());
+  j["achieved_goal"] =
+      std::vector<double>(achieved_goal.data(), achieved_goal.data() + achieved_goal.size());
   if (!achieved_goal_error.empty()) j["achieved_goal_error"] = achieved_goal_error;
   return j;
 }

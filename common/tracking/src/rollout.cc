@@ -21,8 +21,8 @@ void Record(const sim::Scene& scene, int row, motion::Clip& clip) {
     for (int k = 0; k < 4; ++k) clip.object_quat(row, k) = d->qpos[ids.box_qpos + 3 + k];
   }
   const sim::ContactSummary c = sim::QueryContacts(scene);
-  const double flags[] = {c.left_hand_box > 0 ? 1.0 : 0.0,  c.right_hand_box > 0 ? 1.0 : 0.0,
-                          c.left_foot_box > 0 ? 1.0 : 0.0,  c.right_foot_box > 0 ? 1.0 : 0.0,
+  const double flags[] = {c.left_hand_box > 0 ? 1.0 : 0.0,   c.right_hand_box > 0 ? 1.0 : 0.0,
+                          c.left_foot_box > 0 ? 1.0 : 0.0,   c.right_foot_box > 0 ? 1.0 : 0.0,
                           c.left_foot_floor > 0 ? 1.0 : 0.0, c.right_foot_floor > 0 ? 1.0 : 0.0,
                           c.non_foot_floor > 0 ? 1.0 : 0.0};
   for (int k = 0; k < static_cast<int>(std::size(flags)); ++k) clip.contacts(row, k) = flags[k];
@@ -47,9 +47,10 @@ RolloutResult RunRollout(sim::Scene& scene, Tracker& tracker, const motion::Clip
   const double control_rate = 1.0 / scene.control_dt();
   if (reference.frames() < 1) Fail("rollout: the reference has no frames");
   if (std::abs(reference.fps - control_rate) > 1e-6 * control_rate) {
-    Fail("rollout: the reference is at {} fps but the scene's control rate is {} Hz; resample "
-         "it (dart import FILE --fps {} -o clip.npz)",
-         reference.fps, control_rate, control_rate);
+    Fail(
+        "rollout: the reference is at {} fps but the scene's control rate is {} Hz; resample "
+        "it (dart import FILE --fps {} -o clip.npz)",
+        reference.fps, control_rate, control_rate);
   }
   if (options.start_frame < 0 || options.start_frame >= reference.frames()) {
     Fail("rollout: start frame {} is outside the reference's {} frames", options.start_frame,

@@ -1,3 +1,5 @@
+#include "dart/tracking/rollout.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,31 +9,13 @@
 #include "dart/motion/resample.h"
 #include "dart/robot/robot_model.h"
 #include "dart/tracking/playback_tracker.h"
-#include "dart/tracking/rollout.h"
+#include "test_clips.h"
 
 namespace dart::tracking {
 namespace {
 
-motion::Clip DemoClip() {
-  return motion::ReadClip(DART_SHARED_DIR "/data/demos/omomo_sub3_largebox_003_g1.npz");
-}
-
-// A reference that stands still in the default pose for `frames` frames at 50 fps.
-motion::Clip StandingClip(int frames) {
-  const robot::RobotModel robot = robot::RobotModel::Load();
-  const Eigen::VectorXd qpos = robot.DefaultQpos();
-  motion::Clip clip;
-  clip.fps = 50;
-  clip.root_pos.resize(frames, 3);
-  clip.root_quat.resize(frames, 4);
-  clip.joint_pos.resize(frames, 29);
-  for (int t = 0; t < frames; ++t) {
-    clip.root_pos.row(t) = qpos.segment<3>(0).transpose();
-    clip.root_quat.row(t) = qpos.segment<4>(3).transpose();
-    clip.joint_pos.row(t) = qpos.segment<29>(7).transpose();
-  }
-  return clip;
-}
+using testing::DemoClip;
+using testing::StandingClip;
 
 // The first frame of a rollout is the reference's start state, exactly.
 TEST(Rollout, StartsFromTheReferenceFrame) {

@@ -1,3 +1,5 @@
+#include "dart/tracking/tracker.h"
+
 #include <gtest/gtest.h>
 
 #include "dart/core/error.h"
@@ -5,14 +7,13 @@
 #include "dart/motion/forward_kinematics.h"
 #include "dart/robot/robot_model.h"
 #include "dart/tracking/rollout.h"
-#include "dart/tracking/tracker.h"
+#include "test_clips.h"
 
 namespace dart::tracking {
 namespace {
 
-motion::Clip DemoClip() {
-  return motion::ReadClip(DART_SHARED_DIR "/data/demos/omomo_sub3_largebox_003_g1.npz");
-}
+using testing::DemoClip;
+using testing::StandingClip;
 
 // Every registered tracker runs on a short real clip and returns well-formed commands and a
 // well-formed rollout (style.md: one test that runs them all).

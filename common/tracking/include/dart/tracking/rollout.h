@@ -32,12 +32,12 @@ struct RolloutOptions {
 };
 
 struct RolloutResult {
-  motion::Clip rollout;       // frames start_frame .. start_frame + frames - 1 of the reference
+  motion::Clip rollout;  // frames start_frame .. start_frame + frames - 1 of the reference
   int start_frame = 0;
-  int frames = 0;             // recorded frames (the start state included)
-  int reference_frames = 0;   // frames the rollout was asked to track
+  int frames = 0;               // recorded frames (the start state included)
+  int reference_frames = 0;     // frames the rollout was asked to track
   double tracked_duration = 0;  // s, (frames - 1) / fps
-  bool completed = false;     // reached the last frame without fall or error
+  bool completed = false;       // reached the last frame without fall or error
   bool fell = false;
   std::string reason;         // why it ended early ("" when completed)
   sim::SimStatus sim_status;  // the simulation error, if that is what ended it
