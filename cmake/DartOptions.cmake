@@ -24,6 +24,7 @@ function(dart_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main dart_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     DART_SOURCE_DIR="${DART_SOURCE_DIR}" DART_SHARED_DIR="${DART_SHARED_DIR}"
     DART_BINARY_DIR="${CMAKE_BINARY_DIR}")

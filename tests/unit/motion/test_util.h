@@ -2,6 +2,8 @@
 // check that a call fails with one dart::Error whose message holds given fragments.
 #pragma once
 
+#include "dart/test_support/expect_error.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -34,23 +36,6 @@ inline std::filesystem::path G1Xml() {
   return std::filesystem::path(DART_SOURCE_DIR) / "configs/robots/g1_29dof.xml";
 }
 
-// Expects `fn` to throw dart::Error whose message contains every fragment; returns the message.
-inline std::string ExpectError(const std::function<void()>& fn,
-                               const std::vector<std::string>& fragments) {
-  try {
-    fn();
-  } catch (const dart::Error& e) {
-    const std::string what = e.what();
-    for (const auto& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "message lacks '" << f << "': " << what;
-    }
-    return what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-dart exception: " << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
+using ::dart::test_support::ExpectError;
 
 }  // namespace dart::motion::testing

@@ -2,6 +2,8 @@
 // a call fails with one dart::Error holding given fragments.
 #pragma once
 
+#include "dart/test_support/expect_error.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -50,22 +52,6 @@ inline motion::Clip LinearClip(int frames, const Eigen::Vector3d& root0,
   return c;
 }
 
-inline std::string ExpectError(const std::function<void()>& fn,
-                               const std::vector<std::string>& fragments) {
-  try {
-    fn();
-  } catch (const dart::Error& e) {
-    const std::string what = e.what();
-    for (const auto& f : fragments) {
-      EXPECT_NE(what.find(f), std::string::npos) << "message lacks '" << f << "': " << what;
-    }
-    return what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-dart exception: " << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
+using ::dart::test_support::ExpectError;
 
 }  // namespace dart::tasks::testing
