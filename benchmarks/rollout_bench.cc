@@ -3,11 +3,13 @@
 // reference (1 s at 50 fps, kp x10 so that both stand and see the same contacts). The rollout
 // adds the tracker, the recording of every frame, contact queries and fall checks.
 // items_per_second = physics steps per second; the ratio of the two is the engine's efficiency
-// (issue target >= 0.9). Measure both in one run:
+// (issue target >= 0.9). BM_RolloutWbc runs the whole-body controller (tracker "wbc", the real
+// gains) on the same reference: its ratio to the bare loop is the controller's cost (issue
+// target: at most 5x slower). The /threads:2 variants run one independent rollout per thread
+// on the two cores (items = physics steps of all threads per wall second). Measure in one run:
 //
 //   build/release/benchmarks/rollout_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "dart/sim/scene.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/rollout.h"
+#include "dart/tracking/wbc_tracker.h"
 
 namespace {
 
@@ -70,7 +73,11 @@ void BM_BareMjStepWithPd(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(BM_BareMjStepWithPd)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareMjStepWithPd)
+    ->Unit(benchmark::kMillisecond)
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime();
 
 void BM_RolloutPlayback(benchmark::State& state) {
   const dart::motion::Clip reference = StandingReference();
@@ -87,6 +94,20 @@ void BM_RolloutPlayback(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_RolloutPlayback)->Unit(benchmark::kMillisecond);
+
+void BM_RolloutWbc(benchmark::State& state) {
+  const dart::motion::Clip reference = StandingReference();
+  dart::sim::Scene scene;
+  dart::tracking::WbcTracker tracker;
+  int64_t steps = 0;
+  for (auto _ : state) {
+    const auto result = dart::tracking::RunRollout(scene, tracker, reference);
+    if (!result.completed) state.SkipWithError(result.reason.c_str());
+    steps += static_cast<int64_t>(result.frames - 1) * scene.options().decimation;
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_RolloutWbc)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
 
 // Resident memory of this process (bytes), from /proc/self/statm.
 double ResidentBytes() {

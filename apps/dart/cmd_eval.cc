@@ -20,7 +20,7 @@ namespace dart::cli {
 namespace {
 
 struct EvalArgs {
-  std::string clip, task = "none", tracker = "playback", output, fitness_config, tracker_config;
+  std::string clip, task = "none", tracker = "wbc", output, fitness_config, tracker_config;
   std::vector<double> box_size;
   double box_mass = 0, box_friction = -1;
   int start_frame = 0, max_frames = 0;
@@ -53,6 +53,19 @@ std::string Text(const tracking::EvalReport& r) {
   } else if (!r.achieved_goal_error.empty()) {
     out += "achieved goal: " + r.achieved_goal_error + "\n";
   }
+  const tracking::TrackingErrors& e = r.errors;
+  out += fmt::format(
+      "errors: pelvis {:.3f} m mean / {:.3f} max, joints {:.3f} rad / {:.3f}, hands "
+      "{:.3f} m / {:.3f}\n",
+      e.pelvis_mean, e.pelvis_max, e.joint_mean, e.joint_max, e.hand_mean, e.hand_max);
+  if (e.has_box) {
+    out += fmt::format(
+        "box: {:.3f} m mean / {:.3f} max error, lifted {:.3f} m, final ({:.3f}, {:.3f}, {:.3f}) vs "
+        "reference ({:.3f}, {:.3f}, {:.3f}): {:.3f} m\n",
+        e.box_mean, e.box_max, e.box_max_lift, e.box_final.x(), e.box_final.y(), e.box_final.z(),
+        e.box_reference_final.x(), e.box_reference_final.y(), e.box_reference_final.z(),
+        e.box_final_error);
+  }
   out += fmt::format("wall time {:.2f} s for {:.2f} simulated s\n", r.rollout.wall_s,
                      r.rollout.tracked_duration);
   return out;
@@ -67,9 +80,12 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("clip", a->clip, "Reference clip (.npz at 50 fps; see dart import)")->required();
   cmd->add_option("--task", a->task, "Task: push, kick, handoff, pick_place or none")
       ->capture_default_str();
-  cmd->add_option("--tracker", a->tracker, "Tracker (registered: see --help of the tracking docs)")
+  std::string names;
+  for (const std::string& n : tracking::TrackerNames()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--tracker", a->tracker, "Tracker: " + names + " (docs/control.md)")
       ->capture_default_str();
-  cmd->add_option("--tracker-config", a->tracker_config, "YAML with the tracker's options");
+  cmd->add_option("--tracker-config", a->tracker_config,
+                  "YAML with the tracker's options (configs/trackers/wbc.yaml lists the defaults)");
   cmd->add_option("--fitness-config", a->fitness_config,
                   "Fitness YAML (default configs/fitness/default.yaml)");
   cmd->add_option("-o,--output", a->output, "Write the rollout clip (.npz)");

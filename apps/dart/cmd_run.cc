@@ -91,7 +91,7 @@ RunSpec ReadSpec(const Config& cfg) {
     spec.seeds.push_back(seed);
   }
   const Config eval = cfg.Section("eval", /*optional=*/true);
-  spec.tracker = eval.GetEnum("tracker", tracking::TrackerNames(), "playback");
+  spec.tracker = eval.GetEnum("tracker", tracking::TrackerNames(), "wbc");
   spec.fitness_config = eval.GetString("fitness", "fitness/default.yaml");
   const Config dds = cfg.Section("dds");
   spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));

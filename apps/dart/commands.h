@@ -17,5 +17,6 @@ void AddConfigCommands(CLI::App& app);   // dart config check
 void AddRenderCommand(CLI::App& app);    // dart render
 void AddTaskCommands(CLI::App& app);     // dart tasks list|show
 void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
+void AddFilterCommand(CLI::App& app);       // dart filter
 
 }  // namespace dart::cli

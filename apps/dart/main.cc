@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   dart::cli::AddEvalCommand(app);
   dart::cli::AddConfigCommands(app);
   dart::cli::AddFeasibilityCommand(app);
+  dart::cli::AddFilterCommand(app);
   dart::cli::AddRenderCommand(app);
   dart::cli::AddTaskCommands(app);
   dart::cli::AddMonitorCommand(app);

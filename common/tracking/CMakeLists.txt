@@ -2,5 +2,7 @@
 # engine that runs a tracker on a reference in the scene.
 dart_library(tracking
   SOURCES src/tracker.cc src/playback_tracker.cc src/rollout.cc src/evaluation.cc
-  DEPS dart::core dart::robot dart::motion dart::sim dart::tasks dart::fitness
+          src/wbc_tracker.cc
+  DEPS dart::core dart::robot dart::motion dart::sim dart::tasks dart::fitness dart::control
+       dart::feasibility dart::kinematics
        nlohmann_json::nlohmann_json)

@@ -21,7 +21,7 @@ seeds:
 
 # Every seed is tracked in MuJoCo and scored (runs/<name>/rollouts/, report/eval_<seed>.json).
 eval:
-  tracker: playback                 # a registered tracker (dart eval --help)
+  tracker: wbc                      # a registered tracker: wbc (whole-body control), playback
   fitness: fitness/default.yaml     # under configs/
 
 dds:

@@ -2,6 +2,7 @@
 
 #include "dart/core/error.h"
 #include "dart/tracking/playback_tracker.h"
+#include "dart/tracking/wbc_tracker.h"
 
 namespace dart::tracking {
 namespace {
@@ -15,6 +16,12 @@ struct Entry {
 // The registry: every tracker the project has, in one list.
 const std::vector<Entry>& Registry() {
   static const std::vector<Entry> entries = {
+      {"wbc",
+       "whole-body control: inverse dynamics with contact forces in friction pyramids, CoM "
+       "and pelvis feedback, PD around the reference",
+       [](const Config& c) -> std::unique_ptr<Tracker> {
+         return std::make_unique<WbcTracker>(WbcTrackerOptions::FromConfig(c));
+       }},
       {"playback", "PD to the reference joints with the joint table's gains (baseline)",
        [](const Config& c) -> std::unique_ptr<Tracker> {
          return std::make_unique<PlaybackTracker>(PlaybackOptions::FromConfig(c));

@@ -86,3 +86,36 @@ TEST(Evaluation, BoxTaskNeedsAnObject) {
 
 }  // namespace
 }  // namespace dart::tracking
+
+namespace dart::tracking {
+namespace {
+
+// Errors of a clip against itself are zero; a 3 cm pelvis shift moves the pelvis and both hands
+// by 3 cm, and a box 10 cm off at the end is reported at the end.
+TEST(Evaluation, TrackingErrorsMeasureTheDifference) {
+  const motion::Clip demo = testing::DemoClip();
+  sim::Scene scene;
+  const TrackingErrors same = ComputeTrackingErrors(scene, demo, demo, 0);
+  EXPECT_EQ(same.frames, demo.frames());
+  EXPECT_EQ(same.pelvis_max, 0.0);
+  EXPECT_EQ(same.joint_max, 0.0);
+  EXPECT_NEAR(same.hand_max, 0.0, 1e-12);
+  EXPECT_TRUE(same.has_box);
+  EXPECT_EQ(same.box_final_error, 0.0);
+
+  motion::Clip moved = motion::SliceFrames(demo, 10, 60);
+  moved.root_pos.col(1).array() += 0.03;
+  moved.object_pos(49, 0) += 0.1;
+  const TrackingErrors e = ComputeTrackingErrors(scene, demo, moved, 10);
+  EXPECT_EQ(e.frames, 50);
+  EXPECT_NEAR(e.pelvis_mean, 0.03, 1e-9);
+  EXPECT_NEAR(e.hand_mean, 0.03, 1e-9);
+  EXPECT_NEAR(e.hand_max, 0.03, 1e-9);
+  EXPECT_EQ(e.joint_max, 0.0);
+  EXPECT_NEAR(e.box_final_error, 0.1, 1e-9);
+  EXPECT_NEAR(e.box_max, 0.1, 1e-9);
+  EXPECT_THROW(ComputeTrackingErrors(scene, demo, moved, demo.frames() - 10), Error);
+}
+
+}  // namespace
+}  // namespace dart::tracking

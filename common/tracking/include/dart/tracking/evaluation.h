@@ -32,6 +32,28 @@ struct EvalOptions {
   bool progress = false;  // a progress bar on stderr
 };
 
+// How far the rollout was from the reference it tracked, frame by frame (rollout frame i against
+// reference frame start + i): pelvis position (m), joint angles (rad, |error| averaged over joints
+// and frames / the largest), hand collision-geom centres (m, both hands) and the box centre (m).
+struct TrackingErrors {
+  int frames = 0;
+  double pelvis_mean = 0, pelvis_max = 0;
+  double joint_mean = 0, joint_max = 0;
+  double hand_mean = 0, hand_max = 0;
+  bool has_box = false;
+  double box_mean = 0, box_max = 0;
+  Eigen::Vector3d box_final = Eigen::Vector3d::Zero();            // rollout, last frame
+  Eigen::Vector3d box_reference_final = Eigen::Vector3d::Zero();  // reference, same frame
+  double box_final_error = 0;                                     // m
+  double box_max_lift = 0;  // m, highest box centre above its start height in the rollout
+  nlohmann::json ToJson() const;
+};
+
+// Errors of `rollout` (from RunRollout, starting at `start_frame`) against `reference`, with the
+// scene's model for the hands. Throws dart::Error for clips of the wrong shape.
+TrackingErrors ComputeTrackingErrors(const sim::Scene& scene, const motion::Clip& reference,
+                                     const motion::Clip& rollout, int start_frame);
+
 struct EvalReport {
   std::string task;
   std::string tracker;
@@ -40,6 +62,8 @@ struct EvalReport {
   fitness::FitnessResult fitness;
   Eigen::VectorXd achieved_goal;  // task axes order; empty when the rollout could not say
   std::string achieved_goal_error;
+  nlohmann::json tracker_diagnostics;  // Tracker::Diagnostics() after the rollout
+  TrackingErrors errors;
   nlohmann::json ToJson() const;
 };
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ class Tracker {
   // `frame` - 1 towards `frame` (so its targets are those of `frame`), given the current state:
   // per joint q, dq, tau, kp, kd (the unitree LowCmd fields).
   virtual sim::PdCommand Act(const sim::Scene& scene, int frame) = 0;
+
+  // What the tracker saw during the last rollout (e.g. contact-force residuals), for reports;
+  // an empty object when it has nothing to say.
+  virtual nlohmann::json Diagnostics() const { return nlohmann::json::object(); }
 };
 
 // The names of every registered tracker, in registry order.

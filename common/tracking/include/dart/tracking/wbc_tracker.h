@@ -1,0 +1,77 @@
+// WbcTracker ("wbc"): the tracker that needs no training. Reset prepares the reference (stance
+// schedule, CoM path, velocities and smoothed accelerations of pelvis and joints, the box's
+// acceleration); Act runs the whole-body controller of dart::control on the current state:
+// inverse dynamics with contact forces in friction pyramids at the stance soles' corners, CoM
+// and pelvis-orientation feedback through the contact forces, and the unitree PD around the
+// reference joints. While the reference holds the box and both hands touch it, the box's weight
+// and inertia enter the inverse dynamics as known hand loads.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "dart/control/whole_body_controller.h"
+#include "dart/feasibility/clip_feasibility.h"
+#include "dart/tracking/tracker.h"
+
+namespace dart::tracking {
+
+struct WbcTrackerOptions {
+  control::WbcOptions controller;
+  // Accelerations of the reference are averaged over a centred window of this length (s).
+  double acceleration_window = 0.1;
+  // Scales the reference's joint and pelvis accelerations in the inverse dynamics (0: ignore
+  // them, feedback and gravity only).
+  double acceleration_scale = 1.0;
+  // Stance detection when the reference has no left/right_foot_floor contact columns (the
+  // feasibility score's rule: lowest sole corner below the height, slower than the speed).
+  double stance_height = 0.03;
+  double stance_speed = 0.25;
+  bool hand_loads = true;  // box load on the hands while the reference holds it
+  // While both hands touch the box (in the reference and in physics), each presses on it with
+  // this force (N) along the line from the hand to the box centre: the grip that friction needs.
+  double grip_force = 30.0;
+
+  // Keys: every WbcOptions key plus acceleration_window, stance_height, stance_speed,
+  // hand_loads, grip_force.
+  static WbcTrackerOptions FromConfig(const Config& section);
+};
+
+// Per-step diagnostics, kept for the last rollout (dart eval --json reports summaries).
+struct WbcStepLog {
+  int frame = 0;
+  int contact_points = 0;
+  double residual_force = 0.0;   // N
+  double residual_moment = 0.0;  // N m
+  double ff_saturation = 0.0;
+  double com_error = 0.0;                            // m, measured vs reference CoM
+  bool left_contact = false, right_contact = false;  // soles used as contacts
+  bool hand_load = false;                            // box load applied on the hands
+};
+
+class WbcTracker : public Tracker {
+ public:
+  explicit WbcTracker(WbcTrackerOptions options = {});
+  std::string name() const override { return "wbc"; }
+  void Reset(const motion::Clip& reference, int start_frame, const sim::Scene& scene) override;
+  sim::PdCommand Act(const sim::Scene& scene, int frame) override;
+  // Summary of the last rollout (means and maxima of the step log) and per-frame series.
+  nlohmann::json Diagnostics() const override;
+
+  const std::vector<WbcStepLog>& log() const { return log_; }
+  // The stance schedule used (per reference frame).
+  const std::vector<bool>& left_stance() const { return left_stance_; }
+  const std::vector<bool>& right_stance() const { return right_stance_; }
+
+ private:
+  WbcTrackerOptions options_;
+  std::unique_ptr<control::WholeBodyController> controller_;
+  const mjModel* model_ = nullptr;  // the scene model the controller was built for
+  std::vector<control::WbcReference> refs_;
+  std::vector<bool> left_stance_, right_stance_, hands_on_box_;
+  motion::RowMatrix box_acc_;  // T x 3 (empty without an object)
+  double box_mass_ = 0.0;
+  std::vector<WbcStepLog> log_;
+};
+
+}  // namespace dart::tracking

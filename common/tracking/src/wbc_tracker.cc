@@ -1,0 +1,247 @@
+#include "dart/tracking/wbc_tracker.h"
+
+#include <algorithm>
+
+#include "dart/core/error.h"
+#include "dart/kinematics/clip_ik.h"
+#include "dart/motion/finite_difference.h"
+#include "dart/sim/contacts.h"
+
+namespace dart::tracking {
+namespace {
+
+// Centred moving average over `half` frames each side (clamped at the ends).
+motion::RowMatrix Smooth(const motion::RowMatrix& x, int half) {
+  if (half <= 0 || x.rows() == 0) return x;
+  motion::RowMatrix out(x.rows(), x.cols());
+  const int t_max = static_cast<int>(x.rows()) - 1;
+  for (int t = 0; t <= t_max; ++t) {
+    const int a = std::max(0, t - half), b = std::min(t_max, t + half);
+    out.row(t) = x.middleRows(a, b - a + 1).colwise().mean();
+  }
+  return out;
+}
+
+int ContactColumn(const motion::Clip& clip, const std::string& name) {
+  for (size_t i = 0; i < clip.contact_names.size(); ++i) {
+    if (clip.contact_names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+}  // namespace
+
+WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
+  WbcTrackerOptions o;
+  o.acceleration_window =
+      section.GetDouble("acceleration_window", o.acceleration_window, Range::Between(0, 1));
+  o.acceleration_scale =
+      section.GetDouble("acceleration_scale", o.acceleration_scale, Range::Between(0, 1));
+  o.stance_height = section.GetDouble("stance_height", o.stance_height, Range::Between(0, 0.3));
+  o.stance_speed = section.GetDouble("stance_speed", o.stance_speed, Range::Between(0, 5));
+  o.hand_loads = section.GetBool("hand_loads", o.hand_loads);
+  o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
+  o.controller = control::WbcOptions::FromConfig(section);  // checks unknown keys
+  return o;
+}
+
+WbcTracker::WbcTracker(WbcTrackerOptions options) : options_(std::move(options)) {}
+
+void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
+                       const sim::Scene& scene) {
+  if (controller_ == nullptr || model_ != scene.model()) {
+    controller_ = std::make_unique<control::WholeBodyController>(scene.model(), scene.joints(),
+                                                                 options_.controller);
+    model_ = scene.model();
+  }
+  const int frames = reference.frames();
+  const double fps = reference.fps;
+  const int half = static_cast<int>(std::lround(options_.acceleration_window * fps / 2));
+
+  // Stance and box-holding schedule: the reference's own contact columns, else the
+  // feasibility score's detection.
+  left_stance_.assign(static_cast<size_t>(frames), true);
+  right_stance_.assign(static_cast<size_t>(frames), true);
+  hands_on_box_.assign(static_cast<size_t>(frames), false);
+  const int lf = ContactColumn(reference, "left_foot_floor");
+  const int rf = ContactColumn(reference, "right_foot_floor");
+  const int lh = ContactColumn(reference, "left_hand_box");
+  const int rh = ContactColumn(reference, "right_hand_box");
+  const bool own = lf >= 0 && rf >= 0;
+  std::optional<feasibility::FeasibilityReport> score;
+  if (!own || (reference.has_object() && (lh < 0 || rh < 0))) {
+    feasibility::FeasibilityOptions fo;
+    fo.stance_height = options_.stance_height;
+    fo.stance_speed = options_.stance_speed;
+    if (scene.has_box()) {
+      fo.box_size = scene.options().box_size;
+      fo.box_mass = scene.options().box_mass;
+    }
+    static const robot::RobotModel robot = robot::RobotModel::Load();
+    score = feasibility::ScoreClip(reference, robot, fo, "wbc reference");
+  }
+  for (int t = 0; t < frames; ++t) {
+    const auto k = static_cast<size_t>(t);
+    if (own) {
+      left_stance_[k] = reference.contacts(t, lf) > 0.5;
+      right_stance_[k] = reference.contacts(t, rf) > 0.5;
+    } else {
+      left_stance_[k] = score->frames[k].left_stance;
+      right_stance_[k] = score->frames[k].right_stance;
+    }
+    if (reference.has_object()) {
+      if (lh >= 0 && rh >= 0) {
+        hands_on_box_[k] = reference.contacts(t, lh) > 0.5 && reference.contacts(t, rh) > 0.5;
+      } else {
+        hands_on_box_[k] = score->frames[k].left_hand && score->frames[k].right_hand;
+      }
+    }
+  }
+
+  // Velocities and smoothed accelerations.
+  const motion::RowMatrix root_vel = motion::Differentiate(reference.root_pos, fps);
+  const motion::RowMatrix root_acc = Smooth(motion::Differentiate(root_vel, fps), half);
+  const motion::RowMatrix root_w = motion::AngularVelocities(reference.root_quat, fps);
+  const motion::RowMatrix root_alpha = Smooth(motion::Differentiate(root_w, fps), half);
+  const motion::RowMatrix dq = motion::Differentiate(reference.joint_pos, fps);
+  const motion::RowMatrix ddq = Smooth(motion::Differentiate(dq, fps), half);
+  motion::RowMatrix com(frames, 3);
+  std::vector<std::array<Eigen::Vector3d, 2>> feet(static_cast<size_t>(frames));
+  const mjModel* m = scene.model();
+  Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(scene.data()->qpos, m->nq);
+  const int root_adr = scene.ids().root_qpos;
+  for (int t = 0; t < frames; ++t) {
+    for (int i = 0; i < 3; ++i) qpos[root_adr + i] = reference.root_pos(t, i);
+    for (int i = 0; i < 4; ++i) qpos[root_adr + 3 + i] = reference.root_quat(t, i);
+    for (int j = 0; j < sim::kNumJoints; ++j) {
+      const int jid = mj_name2id(m, mjOBJ_JOINT, scene.joints()[j].name.c_str());
+      qpos[m->jnt_qposadr[jid]] = reference.joint_pos(t, j);
+    }
+    com.row(t) = controller_->Com(qpos).transpose();
+    feet[static_cast<size_t>(t)] = controller_->FootPositions();
+  }
+  const motion::RowMatrix com_vel = motion::Differentiate(com, fps);
+  const motion::RowMatrix com_acc = Smooth(motion::Differentiate(com_vel, fps), half);
+  box_acc_.resize(0, 3);
+  box_mass_ = scene.has_box() ? m->body_mass[scene.ids().box_body] : 0.0;
+  if (reference.has_object()) {
+    box_acc_ =
+        Smooth(motion::Differentiate(motion::Differentiate(reference.object_pos, fps), fps), half);
+  }
+
+  refs_.assign(static_cast<size_t>(frames), control::WbcReference{});
+  for (int t = 0; t < frames; ++t) {
+    control::WbcReference& r = refs_[static_cast<size_t>(t)];
+    r.pelvis_pos = reference.root_pos.row(t).transpose();
+    r.pelvis_quat = reference.RootQuat(t);
+    const double as = options_.acceleration_scale;
+    r.pelvis_acc = as * root_acc.row(t).transpose();
+    r.pelvis_angvel = root_w.row(t).transpose();
+    r.pelvis_angacc = as * root_alpha.row(t).transpose();
+    r.q = reference.joint_pos.row(t).transpose();
+    r.dq = dq.row(t).transpose();
+    r.ddq = as * ddq.row(t).transpose();
+    r.com = com.row(t).transpose();
+    r.com_vel = com_vel.row(t).transpose();
+    r.com_acc = as * com_acc.row(t).transpose();
+    r.left_foot = feet[static_cast<size_t>(t)][0];
+    r.right_foot = feet[static_cast<size_t>(t)][1];
+    r.left_stance = left_stance_[static_cast<size_t>(t)];
+    r.right_stance = right_stance_[static_cast<size_t>(t)];
+  }
+  log_.clear();
+}
+
+sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
+  if (controller_ == nullptr || refs_.empty()) Fail("wbc tracker: Act before Reset");
+  const int t = std::clamp(frame, 0, static_cast<int>(refs_.size()) - 1);
+  control::WbcReference ref = refs_[static_cast<size_t>(t)];
+  const auto k = static_cast<size_t>(t);
+  if (options_.hand_loads && hands_on_box_[k] && scene.has_box()) {
+    const sim::ContactSummary c = sim::QueryContacts(scene);
+    if (c.both_hands_box()) {
+      const mjData* d = scene.data();
+      const int box = scene.ids().box_body;
+      const Eigen::Vector3d centre(d->xpos[3 * box], d->xpos[3 * box + 1], d->xpos[3 * box + 2]);
+      // The box's weight and inertia, shared by the hands, while it is off the floor.
+      Eigen::Vector3d load = Eigen::Vector3d::Zero();
+      if (c.box_floor == 0 && box_acc_.rows() > t) {
+        load = -box_mass_ * (box_acc_.row(t).transpose() + Eigen::Vector3d(0, 0, 9.81)) / 2.0;
+      }
+      for (int side = 0; side < 2; ++side) {
+        const int g = side == 0 ? scene.ids().left_hand_geom : scene.ids().right_hand_geom;
+        const Eigen::Vector3d hand(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
+                                   d->geom_xpos[3 * g + 2]);
+        Eigen::Vector3d in = centre - hand;
+        in.z() = 0;
+        // The box pushes back on a hand that presses into it.
+        const Eigen::Vector3d grip = in.norm() > 1e-6
+                                         ? Eigen::Vector3d(-options_.grip_force * in.normalized())
+                                         : Eigen::Vector3d::Zero();
+        (side == 0 ? ref.left_hand_force : ref.right_hand_force) = load + grip;
+      }
+    }
+  }
+  const control::WbcOutput out = controller_->Compute(scene.data(), ref);
+  const bool hand_load = ref.left_hand_force.squaredNorm() > 0;
+  WbcStepLog entry;
+  entry.frame = frame;
+  entry.contact_points = out.contact_points;
+  entry.residual_force = out.contacts.ResidualForce();
+  entry.residual_moment = out.contacts.ResidualMoment();
+  entry.ff_saturation = out.ff_saturation;
+  entry.com_error = (out.com - ref.com).norm();
+  entry.left_contact = out.left_contact;
+  entry.right_contact = out.right_contact;
+  entry.hand_load = hand_load;
+  log_.push_back(entry);
+  return out.command;
+}
+
+}  // namespace dart::tracking
+
+namespace dart::tracking {
+
+nlohmann::json WbcTracker::Diagnostics() const {
+  nlohmann::json j;
+  if (log_.empty()) return nlohmann::json::object();
+  double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0;
+  int no_contact = 0, loaded = 0;
+  std::vector<double> com_err, res_f, res_m;
+  std::vector<int> feet, stance;
+  for (const WbcStepLog& e : log_) {
+    sum_f += e.residual_force;
+    sum_m += e.residual_moment;
+    max_f = std::max(max_f, e.residual_force);
+    max_m = std::max(max_m, e.residual_moment);
+    max_com = std::max(max_com, e.com_error);
+    max_sat = std::max(max_sat, e.ff_saturation);
+    no_contact += e.contact_points == 0 ? 1 : 0;
+    loaded += e.hand_load ? 1 : 0;
+    com_err.push_back(e.com_error);
+    res_f.push_back(e.residual_force);
+    res_m.push_back(e.residual_moment);
+    feet.push_back((e.left_contact ? 1 : 0) + (e.right_contact ? 2 : 0));
+    const auto k =
+        static_cast<size_t>(std::clamp(e.frame, 0, static_cast<int>(left_stance_.size()) - 1));
+    stance.push_back((left_stance_[k] ? 1 : 0) + (right_stance_[k] ? 2 : 0));
+  }
+  const double n = static_cast<double>(log_.size());
+  j["steps"] = log_.size();
+  j["mean_residual_force_n"] = sum_f / n;
+  j["max_residual_force_n"] = max_f;
+  j["mean_residual_moment_nm"] = sum_m / n;
+  j["max_residual_moment_nm"] = max_m;
+  j["max_com_error_m"] = max_com;
+  j["max_feed_forward_saturation"] = max_sat;
+  j["steps_without_contact"] = no_contact;
+  j["steps_with_hand_load"] = loaded;
+  j["per_step"] = {{"com_error_m", com_err},
+                   {"residual_force_n", res_f},
+                   {"residual_moment_nm", res_m},
+                   {"contact_feet", feet},
+                   {"reference_stance", stance}};
+  return j;
+}
+
+}  // namespace dart::tracking

@@ -1,0 +1,172 @@
+// The whole-body-control tracker in real MuJoCo: it stands with the joint table's real gains
+// where PD playback falls, it takes the stance schedule from the reference's contact columns when
+// it has them, and its YAML file documents exactly its defaults.
+#include "dart/tracking/wbc_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include "dart/core/error.h"
+#include "dart/core/paths.h"
+#include "dart/tracking/playback_tracker.h"
+#include "dart/tracking/rollout.h"
+#include "test_clips.h"
+
+namespace dart::tracking {
+namespace {
+
+using testing::StandingClip;
+
+TEST(WbcTracker, StandsWithTheRealGainsWherePlaybackFalls) {
+  const motion::Clip standing = StandingClip(250);  // 5 s
+  sim::Scene scene;
+  PlaybackTracker playback;
+  const RolloutResult pd = RunRollout(scene, playback, standing);
+  EXPECT_TRUE(pd.fell);
+  WbcTracker wbc;
+  const RolloutResult r = RunRollout(scene, wbc, standing);
+  EXPECT_TRUE(r.completed) << r.reason;
+  EXPECT_EQ(r.frames, 250);
+  EXPECT_NEAR(r.rollout.root_pos(249, 2), standing.root_pos(249, 2), 0.01);
+  const nlohmann::json d = wbc.Diagnostics();
+  EXPECT_EQ(d["steps"].get<int>(), 249);
+  EXPECT_LT(d["max_com_error_m"].get<double>(), 0.01);
+  EXPECT_LT(d["mean_residual_force_n"].get<double>(), 3.0);  // measured 1.2 N
+  EXPECT_EQ(d["steps_without_contact"].get<int>(), 0);
+}
+
+TEST(WbcTracker, UsesTheReferenceContactColumns) {
+  motion::Clip standing = StandingClip(20);
+  standing.contact_names = {"left_foot_floor", "right_foot_floor"};
+  standing.contacts = motion::RowMatrix::Ones(20, 2);
+  standing.contacts.col(1).segment(5, 10).setZero();  // the right foot is "lifted" 5..14
+  sim::Scene scene;
+  WbcTracker wbc;
+  wbc.Reset(standing, 0, scene);
+  ASSERT_EQ(wbc.right_stance().size(), 20u);
+  EXPECT_TRUE(wbc.right_stance()[4]);
+  EXPECT_FALSE(wbc.right_stance()[5]);
+  EXPECT_FALSE(wbc.right_stance()[14]);
+  EXPECT_TRUE(wbc.right_stance()[15]);
+  EXPECT_TRUE(wbc.left_stance()[10]);
+  // Without the columns the feasibility rule finds both soles on the floor.
+  WbcTracker detect;
+  detect.Reset(StandingClip(20), 0, scene);
+  for (int t = 0; t < 20; ++t) {
+    EXPECT_TRUE(detect.left_stance()[static_cast<size_t>(t)]);
+    EXPECT_TRUE(detect.right_stance()[static_cast<size_t>(t)]);
+  }
+}
+
+// configs/trackers/wbc.yaml lists every key with its default: reading it changes nothing.
+TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
+  const WbcTrackerOptions file =
+      WbcTrackerOptions::FromConfig(Config::Load(ConfigPath("trackers/wbc.yaml")));
+  const WbcTrackerOptions code;
+  const control::WbcOptions& a = file.controller;
+  const control::WbcOptions& b = code.controller;
+  EXPECT_EQ(a.com_kp, b.com_kp);
+  EXPECT_EQ(a.com_kd, b.com_kd);
+  EXPECT_EQ(a.com_kp_z, b.com_kp_z);
+  EXPECT_EQ(a.com_kd_z, b.com_kd_z);
+  EXPECT_EQ(a.rot_kp, b.rot_kp);
+  EXPECT_EQ(a.rot_kd, b.rot_kd);
+  EXPECT_EQ(a.cp_kp, b.cp_kp);
+  EXPECT_EQ(a.support_margin, b.support_margin);
+  EXPECT_EQ(a.max_linear_acc, b.max_linear_acc);
+  EXPECT_EQ(a.max_angular_acc, b.max_angular_acc);
+  EXPECT_EQ(a.max_joint_acc, b.max_joint_acc);
+  EXPECT_EQ(a.joint_kp, b.joint_kp);
+  EXPECT_EQ(a.joint_kd, b.joint_kd);
+  EXPECT_EQ(a.kp_scale, b.kp_scale);
+  EXPECT_EQ(a.kd_scale, b.kd_scale);
+  EXPECT_EQ(a.tau_limit, b.tau_limit);
+  EXPECT_EQ(a.contact_height, b.contact_height);
+  EXPECT_EQ(a.contact_damping, b.contact_damping);
+  EXPECT_EQ(a.contact.dynamics_weight, b.contact.dynamics_weight);
+  EXPECT_EQ(a.contact.joint_weight, b.contact.joint_weight);
+  EXPECT_EQ(a.feed_forward, b.feed_forward);
+  EXPECT_EQ(a.anchor_to_feet, b.anchor_to_feet);
+  EXPECT_EQ(a.contact.mu, b.contact.mu);
+  EXPECT_EQ(a.contact.edges, b.contact.edges);
+  EXPECT_EQ(a.contact.regularisation, b.contact.regularisation);
+  EXPECT_EQ(a.contact.weights, b.contact.weights);
+  EXPECT_EQ(a.contact.min_normal, b.contact.min_normal);
+  EXPECT_EQ(file.acceleration_window, code.acceleration_window);
+  EXPECT_EQ(file.acceleration_scale, code.acceleration_scale);
+  EXPECT_EQ(file.stance_height, code.stance_height);
+  EXPECT_EQ(file.stance_speed, code.stance_speed);
+  EXPECT_EQ(file.hand_loads, code.hand_loads);
+  EXPECT_EQ(file.grip_force, code.grip_force);
+}
+
+TEST(WbcTracker, ActBeforeResetIsAnError) {
+  sim::Scene scene;
+  WbcTracker wbc;
+  EXPECT_THROW(wbc.Act(scene, 1), Error);
+}
+
+}  // namespace
+}  // namespace dart::tracking
+
+namespace dart::tracking {
+namespace {
+
+using testing::IkClip;
+using testing::Ramp;
+
+struct Errors {
+  double max_pelvis = 0, max_joint = 0;
+};
+
+Errors Compare(const motion::Clip& ref, const RolloutResult& r) {
+  Errors e;
+  for (int t = 0; t < r.frames; ++t) {
+    e.max_pelvis = std::max(e.max_pelvis, (r.rollout.root_pos.row(t) - ref.root_pos.row(t)).norm());
+    e.max_joint = std::max(
+        e.max_joint, (r.rollout.joint_pos.row(t) - ref.joint_pos.row(t)).cwiseAbs().maxCoeff());
+  }
+  return e;
+}
+
+// A 12 cm squat over 1.5 s and back: feasible, tracked closely with the real gains (PD
+// playback with the same gains falls while standing still).
+TEST(WbcTracker, TracksAFeasibleSquat) {
+  const motion::Clip squat = IkClip(
+      200, [](double) { return Eigen::Vector2d::Zero(); },
+      [](double s) { return 0.12 * (Ramp(s, 0.5, 2.0) - Ramp(s, 2.2, 3.7)); },
+      [](double) { return 0.0; });
+  sim::Scene scene;
+  WbcTracker wbc;
+  const RolloutResult r = RunRollout(scene, wbc, squat);
+  EXPECT_TRUE(r.completed) << r.reason;
+  const Errors e = Compare(squat, r);
+  // Measured 4.4 mm and 0.027 rad (2026-12-13).
+  EXPECT_LT(e.max_pelvis, 0.015);
+  EXPECT_LT(e.max_joint, 0.06);
+}
+
+// Weight over the left sole, the right foot lifted 6 cm for 1.5 s, then put down: single
+// support from the reference's contact columns.
+TEST(WbcTracker, BalancesOnOneFoot) {
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  const motion::Clip lift = IkClip(
+      250,
+      [](double s) {
+        return Eigen::Vector2d(0.0, 0.115 * (Ramp(s, 0.2, 1.2) - Ramp(s, 3.6, 4.6)));
+      },
+      [](double) { return 0.0; },
+      [](double s) { return 0.06 * (Ramp(s, 1.4, 1.9) - Ramp(s, 2.9, 3.4)); });
+  sim::Scene scene;
+  WbcTracker wbc;
+  const RolloutResult r = RunRollout(scene, wbc, lift);
+  EXPECT_TRUE(r.completed) << r.reason;
+  const Errors e = Compare(lift, r);
+  EXPECT_LT(e.max_pelvis, 0.015);  // measured 4.4 mm
+  EXPECT_LT(e.max_joint, 0.06);    // measured 0.022 rad
+  // The right sole was off the floor in mid-lift (frame 120 = 2.4 s), the left one on it.
+  EXPECT_EQ(r.rollout.contacts(120, 5), 0.0);
+  EXPECT_EQ(r.rollout.contacts(120, 4), 1.0);
+}
+
+}  // namespace
+}  // namespace dart::tracking
