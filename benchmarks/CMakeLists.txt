@@ -4,7 +4,7 @@ target_link_libraries(sim_bench PRIVATE dart::sim benchmark::benchmark dart_warn
 target_compile_definitions(sim_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}")
 
 add_executable(rollout_bench rollout_bench.cc)
-target_link_libraries(rollout_bench PRIVATE dart::tracking benchmark::benchmark dart_warnings)
+target_link_libraries(rollout_bench PRIVATE dart::tracking dart::filter benchmark::benchmark dart_warnings)
 
 add_executable(feasibility_bench feasibility_bench.cc)
 target_link_libraries(feasibility_bench PRIVATE dart::feasibility benchmark::benchmark dart_warnings)

@@ -17,6 +17,9 @@
 #include <memory>
 #include <vector>
 
+#include "dart/core/paths.h"
+#include "dart/filter/dynamics_filter.h"
+#include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
 #include "dart/sim/scene.h"
 #include "dart/tracking/playback_tracker.h"
@@ -98,7 +101,10 @@ BENCHMARK(BM_RolloutPlayback)->Unit(benchmark::kMillisecond);
 void BM_RolloutWbc(benchmark::State& state) {
   const dart::motion::Clip reference = StandingReference();
   dart::sim::Scene scene;
-  dart::tracking::WbcTracker tracker;
+  // The controller alone: the dynamics filter runs once per reference in Reset and is measured
+  // by BM_FilterDemo.
+  dart::tracking::WbcTracker tracker(dart::tracking::WbcTrackerOptions::FromConfig(
+      dart::Config::Parse("filter: false\n", "<bench>")));
   int64_t steps = 0;
   for (auto _ : state) {
     const auto result = dart::tracking::RunRollout(scene, tracker, reference);
@@ -108,6 +114,24 @@ void BM_RolloutWbc(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_RolloutWbc)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
+
+// The dynamics filter on the shared demo (325 frames, 6.5 s): items = reference frames.
+void BM_FilterDemo(benchmark::State& state) {
+  const dart::motion::Clip demo =
+      dart::motion::ReadClip(dart::SharedDir() / "data/demos/omomo_sub3_largebox_003_g1.npz");
+  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  const dart::filter::FilterOptions options = dart::filter::FilterOptions::FromConfig(
+      dart::Config::Load(dart::ConfigPath("filter/default.yaml").string()));
+  const dart::tasks::BoxSpec box;
+  int64_t frames = 0;
+  for (auto _ : state) {
+    const auto result = dart::filter::FilterReference(demo, robot, options, box);
+    benchmark::DoNotOptimize(result.clip.joint_pos.data());
+    frames += demo.frames();
+  }
+  state.SetItemsProcessed(frames);
+}
+BENCHMARK(BM_FilterDemo)->Unit(benchmark::kMillisecond);
 
 // Resident memory of this process (bytes), from /proc/self/statm.
 double ResidentBytes() {

@@ -4,5 +4,5 @@ dart_library(tracking
   SOURCES src/tracker.cc src/playback_tracker.cc src/rollout.cc src/evaluation.cc
           src/wbc_tracker.cc
   DEPS dart::core dart::robot dart::motion dart::sim dart::tasks dart::fitness dart::control
-       dart::feasibility dart::kinematics
+       dart::feasibility dart::kinematics dart::filter
        nlohmann_json::nlohmann_json)

@@ -18,6 +18,20 @@ max_linear_acc: 10.0     # m/s^2, base linear
 max_angular_acc: 50.0    # rad/s^2, base angular
 max_joint_acc: 200.0     # rad/s^2, per joint
 
+# Task-space terms of the QP (weight 0: off), PD gains at the acceleration level.
+com_weight: 10.0         # CoM acceleration from the balance law
+torso_weight: 10.0       # torso orientation (rot_kp, rot_kd)
+hand_weight: 1.0         # hands on their targets while holding the box
+hand_kp: 400.0
+hand_kd: 40.0
+swing_weight: 10.0       # swing soles follow the reference's (shifted with the stance soles)
+swing_kp: 400.0
+swing_kd: 40.0
+swing_rot_kp: 400.0
+swing_rot_kd: 40.0
+step_gain: 1.0           # swing-sole targets move by this x the capture-point error (stepping strategy)
+max_step_adjust: 0.15    # m, at most
+
 # Joint feedback: at the acceleration level (0: none) and by the motor PD (joint table gains).
 joint_kp: 0.0
 joint_kd: 0.0
@@ -29,6 +43,7 @@ anchor_to_feet: true     # the reference CoM follows the actual stance soles (fo
 
 # Contacts: 4 sole corners per stance foot, each with a friction pyramid.
 contact_height: 0.02     # m, a stance sole counts when its lowest corner is below this
+unload_penalty: 1.0e-4   # per N^2: regulariser ((1 - load) / max(load, 0.05))^2 of a sole being unloaded
 contact_damping: 20.0    # 1/s, stance soles: desired acceleration = -contact_damping x velocity
 mu: 0.7                  # friction coefficient of the pyramids (floor and soles: 1.0)
 edges: 4                 # pyramid edges per corner, inscribed in the cone
@@ -45,5 +60,12 @@ acceleration_window: 0.1 # s, accelerations averaged over this centred window
 acceleration_scale: 1.0  # x the reference accelerations in the inverse dynamics (0: ignore them)
 stance_height: 0.03      # m, stance detection when the clip has no contact columns
 stance_speed: 0.25       # m/s
+load_ramp: 0.1           # s, a sole's load ramps in after touch-down and out before lift-off
 hand_loads: true         # a held box's weight on the hands in the inverse dynamics
+grip_depth: 0.02         # m, holding hands are driven this far into the box (where it is)
 grip_force: 30.0         # N, each hand presses on the box while both touch it
+
+# The dynamics filter corrects the reference before it is tracked (docs/filter.md); the rollout
+# is scored against the reference as given.
+filter: true
+filter_config: filter/default.yaml   # under configs/ (or an absolute path)

@@ -120,20 +120,38 @@ ContactSolution SolveWholeBody(const WholeBodyProblem& p, const ContactSolverOpt
   const double sr = std::sqrt(options.dynamics_weight);
   const int nz = static_cast<int>(null.cols());
 
-  // Least squares in z for fixed lambda: G z ~ g0 + H lambda.
-  Eigen::MatrixXd g(n + 6, nz);
+  // Least squares in z for fixed lambda: G z ~ g0 + H lambda. Rows: the acceleration error,
+  // the tasks, the base dynamics (last 6).
+  int task_rows = 0;
+  for (const AccelerationTask& t : p.tasks) {
+    if (t.jacobian.cols() != n || t.jacobian.rows() != t.target.size() || t.weight < 0) {
+      Fail("whole-body QP: a task is {} x {} with {} targets and weight {}, expected r x {}",
+           t.jacobian.rows(), t.jacobian.cols(), t.target.size(), t.weight, n);
+    }
+    task_rows += static_cast<int>(t.jacobian.rows());
+  }
+  const int rows = n + task_rows + 6;
+  Eigen::MatrixXd g(rows, nz);
+  Eigen::VectorXd g0(rows);
   g.topRows(n) = sw.asDiagonal() * null;
-  g.bottomRows(6) = sr * (m_b * null);
-  Eigen::VectorXd g0(n + 6);
   g0.head(n) = sw.cwiseProduct(p.desired - a0);
+  int row = n;
+  for (const AccelerationTask& t : p.tasks) {
+    const int rt = static_cast<int>(t.jacobian.rows());
+    const double st = std::sqrt(t.weight);
+    g.middleRows(row, rt) = st * (t.jacobian * null);
+    g0.segment(row, rt) = st * (t.target - t.jacobian * a0);
+    row += rt;
+  }
+  g.bottomRows(6) = sr * (m_b * null);
   g0.tail(6) = -sr * (m_b * a0 + hk_b);
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n + 6, nl);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(rows, nl);
   h.bottomRows(6) = sr * a_base;
 
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(g);
   // P = projector onto range(G)'s complement, applied as x - Q1 Q1' x.
   const int r = static_cast<int>(qr.rank());
-  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n + 6, n + 6);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, rows);
   const Eigen::MatrixXd q1 = q.leftCols(r);
   auto project = [&](const Eigen::MatrixXd& x) -> Eigen::MatrixXd {
     return x - q1 * (q1.transpose() * x);
@@ -142,10 +160,18 @@ ContactSolution SolveWholeBody(const WholeBodyProblem& p, const ContactSolverOpt
   ContactSolution sol;
   sol.lambda = lambda0;
   if (nl > 0) {
-    const Eigen::MatrixXd ph = project(h);
+    // Per-point regularisers by scaling: mu_j = s_j lambda_j, eps |mu|^2 = sum (eps + e_i)
+    // lambda^2.
+    Eigen::VectorXd scale(nl);
+    for (int i = 0; i < np; ++i) {
+      const double extra = std::max(0.0, p.points[static_cast<size_t>(i)].regularisation);
+      scale.segment(k * i, k).setConstant(
+          std::sqrt((options.regularisation + extra) / options.regularisation));
+    }
+    const Eigen::MatrixXd ph = project(h) * scale.cwiseInverse().asDiagonal();
     const Eigen::VectorXd b = -project(g0 + h * lambda0);
     const feasibility::NnlsResult nn = feasibility::SolveNnls(ph, b, options.regularisation);
-    sol.lambda = nn.x + lambda0;
+    sol.lambda = nn.x.cwiseQuotient(scale) + lambda0;
     sol.iterations = nn.iterations;
     sol.converged = nn.converged;
   }

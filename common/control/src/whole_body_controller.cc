@@ -53,6 +53,18 @@ WbcOptions WbcOptions::FromConfig(const Config& section) {
   o.max_angular_acc =
       section.GetDouble("max_angular_acc", o.max_angular_acc, Range::Between(0.1, 1e4));
   o.max_joint_acc = section.GetDouble("max_joint_acc", o.max_joint_acc, Range::Between(0.1, 1e5));
+  o.com_weight = section.GetDouble("com_weight", o.com_weight, Range::Between(0, 1e6));
+  o.torso_weight = section.GetDouble("torso_weight", o.torso_weight, Range::Between(0, 1e6));
+  o.hand_weight = section.GetDouble("hand_weight", o.hand_weight, Range::Between(0, 1e6));
+  o.hand_kp = section.GetDouble("hand_kp", o.hand_kp, gain);
+  o.hand_kd = section.GetDouble("hand_kd", o.hand_kd, gain);
+  o.swing_weight = section.GetDouble("swing_weight", o.swing_weight, Range::Between(0, 1e6));
+  o.step_gain = section.GetDouble("step_gain", o.step_gain, Range::Between(0, 10));
+  o.max_step_adjust = section.GetDouble("max_step_adjust", o.max_step_adjust, Range::Between(0, 1));
+  o.swing_kp = section.GetDouble("swing_kp", o.swing_kp, gain);
+  o.swing_kd = section.GetDouble("swing_kd", o.swing_kd, gain);
+  o.swing_rot_kp = section.GetDouble("swing_rot_kp", o.swing_rot_kp, gain);
+  o.swing_rot_kd = section.GetDouble("swing_rot_kd", o.swing_rot_kd, gain);
   o.joint_kp = section.GetDouble("joint_kp", o.joint_kp, gain);
   o.joint_kd = section.GetDouble("joint_kd", o.joint_kd, gain);
   o.kp_scale = section.GetDouble("kp_scale", o.kp_scale, Range::Between(0, 100));
@@ -60,6 +72,7 @@ WbcOptions WbcOptions::FromConfig(const Config& section) {
   o.tau_limit = section.GetDouble("tau_limit", o.tau_limit, Range::Between(0, 1));
   o.contact_height = section.GetDouble("contact_height", o.contact_height, Range::Between(0, 0.2));
   o.feed_forward = section.GetBool("feed_forward", o.feed_forward);
+
   o.anchor_to_feet = section.GetBool("anchor_to_feet", o.anchor_to_feet);
   o.contact.mu = section.GetDouble("mu", o.contact.mu, Range::Between(0.05, 2.0));
   o.contact.edges =
@@ -76,6 +89,7 @@ WbcOptions WbcOptions::FromConfig(const Config& section) {
   o.contact.joint_weight = section.GetDouble("weight_joint", o.contact.joint_weight, w);
   o.contact_damping =
       section.GetDouble("contact_damping", o.contact_damping, Range::Between(0, 1e3));
+  o.unload_penalty = section.GetDouble("unload_penalty", o.unload_penalty, Range::Between(0, 1e3));
   o.contact.min_normal =
       section.GetDouble("min_normal", o.contact.min_normal, Range::Between(0, 200));
   section.CheckNoUnknownKeys();
@@ -99,6 +113,7 @@ WholeBodyController::WholeBodyController(const mjModel* model, const robot::Join
     effort_[j] = joints[j].effort;
   }
   pelvis_ = model->jnt_bodyid[root];
+  torso_ = RequireId(model, mjOBJ_BODY, "torso_link");
   left_foot_ = RequireId(model, mjOBJ_BODY, "left_ankle_roll_link");
   right_foot_ = RequireId(model, mjOBJ_BODY, "right_ankle_roll_link");
   left_hand_ = RequireId(model, mjOBJ_BODY, "left_wrist_yaw_link");
@@ -151,6 +166,21 @@ Eigen::MatrixXd WholeBodyController::BodyJacobian(int body) const {
 
 std::array<Eigen::Vector3d, 2> WholeBodyController::FootPositions() const {
   return {BodyPos(data_.get(), left_foot_), BodyPos(data_.get(), right_foot_)};
+}
+
+std::array<Eigen::Quaterniond, 2> WholeBodyController::FootOrientations() const {
+  return {Eigen::Quaterniond(BodyRotation(data_.get(), left_foot_)),
+          Eigen::Quaterniond(BodyRotation(data_.get(), right_foot_))};
+}
+
+std::array<Eigen::Vector3d, 2> WholeBodyController::HandPositions() const {
+  const mjData* d = data_.get();
+  return {BodyPos(d, left_hand_) + BodyRotation(d, left_hand_) * hand_offset_,
+          BodyPos(d, right_hand_) + BodyRotation(d, right_hand_) * hand_offset_};
+}
+
+Eigen::Quaterniond WholeBodyController::TorsoOrientation() const {
+  return Eigen::Quaterniond(BodyRotation(data_.get(), torso_));
 }
 
 Eigen::Vector3d WholeBodyController::Com(const Eigen::VectorXd& qpos) {
@@ -215,9 +245,12 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
     for (const auto& c : corners) lowest = std::min(lowest, c.z());
     if (lowest > options_.contact_height) continue;
     (side == 0 ? out.left_contact : out.right_contact) = true;
+    const double load = std::clamp(side == 0 ? ref.left_load : ref.right_load, 0.0, 1.0);
+    const double u = (1.0 - load) / std::max(load, 0.05);
     for (const auto& c : corners) {
       ContactPoint p;
       p.position = c;
+      p.regularisation = options_.unload_penalty * u * u;
       p.jacobian = PointJacobian(c, body);
       points.push_back(std::move(p));
     }
@@ -254,6 +287,8 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
   // 2. Desired accelerations.
   RobotVector a_des = RobotVector::Zero();
   Eigen::Vector3d a_lin = ref.pelvis_acc;
+  Eigen::Vector3d a_com_des = ref.com_acc;
+  a_com_des.z() += options_.com_kp_z * ce.z() + options_.com_kd_z * cve.z();
   if (options_.cp_kp > 0 && !points.empty()) {
     const double height = std::max(0.2, out.com.z() - support_floor);
     const double omega = std::sqrt(9.81 / height);
@@ -265,8 +300,10 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
     out.zmp_clamped = (out.zmp_desired - p_want).norm() > 1e-9;
     const Eigen::Vector2d a_com = omega * omega * (out.com.head<2>() - out.zmp_desired);
     a_lin.head<2>() += a_com - ref.com_acc.head<2>();
+    a_com_des.head<2>() = a_com;
   } else {
     a_lin.head<2>() += options_.com_kp * ce.head<2>() + options_.com_kd * cve.head<2>();
+    a_com_des.head<2>() += options_.com_kp * ce.head<2>() + options_.com_kd * cve.head<2>();
   }
   a_lin.z() += options_.com_kp_z * ce.z() + options_.com_kd_z * cve.z();
   const Eigen::Matrix3d r_pelvis = BodyRotation(d, pelvis_);
@@ -315,6 +352,80 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
     row += 6;
   }
   qp.points = std::move(points);
+  if (options_.com_weight > 0) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jc(3, m->nv);
+    mj_jacSubtreeCom(m, d, jc.data(), pelvis_);
+    AccelerationTask task;
+    task.jacobian.resize(3, kRobotDofs);
+    for (int i = 0; i < kRobotDofs; ++i)
+      task.jacobian.col(i) = jc.col(dofs_[static_cast<size_t>(i)]);
+    task.target = clip_norm(a_com_des, options_.max_linear_acc);
+    task.weight = options_.com_weight;
+    qp.tasks.push_back(std::move(task));
+  }
+  if (options_.hand_weight > 0) {
+    for (int side = 0; side < 2; ++side) {
+      if (!(side == 0 ? ref.has_left_hand_target : ref.has_right_hand_target)) continue;
+      const int body = side == 0 ? left_hand_ : right_hand_;
+      const Eigen::Vector3d c = BodyPos(d, body) + BodyRotation(d, body) * hand_offset_;
+      AccelerationTask task;
+      task.jacobian = PointJacobian(c, body);
+      const Eigen::Vector3d target = side == 0 ? ref.left_hand_target : ref.right_hand_target;
+      task.target =
+          clip_norm(options_.hand_kp * (target - c) - options_.hand_kd * (task.jacobian * v),
+                    5 * options_.max_linear_acc);
+      task.weight = options_.hand_weight;
+      qp.tasks.push_back(std::move(task));
+    }
+  }
+  if (options_.torso_weight > 0) {
+    const Eigen::MatrixXd j = BodyJacobian(torso_).bottomRows(3);
+    const Eigen::Matrix3d rot = BodyRotation(d, torso_);
+    AccelerationTask task;
+    task.jacobian = j;
+    task.target =
+        clip_norm(options_.rot_kp * Log(ref.torso_quat * Eigen::Quaterniond(rot).conjugate()) +
+                      options_.rot_kd * (ref.torso_angvel - j * v),
+                  options_.max_angular_acc);
+    task.weight = options_.torso_weight;
+    qp.tasks.push_back(std::move(task));
+  }
+  if (options_.swing_weight > 0) {
+    for (int side = 0; side < 2; ++side) {
+      if (side == 0 ? out.left_contact : out.right_contact) continue;
+      const int body = side == 0 ? left_foot_ : right_foot_;
+      const Eigen::MatrixXd j = BodyJacobian(body);
+      const Eigen::Matrix<double, 6, 1> vel = j * v;
+      Eigen::Vector3d target_pos = side == 0 ? ref.left_foot : ref.right_foot;
+      target_pos.head<2>() += out.anchor_offset;
+      if (options_.step_gain > 0) {
+        const double omega = std::sqrt(9.81 / std::max(0.2, out.com.z()));
+        Eigen::Vector2d adjust =
+            options_.step_gain * ((out.com.head<2>() + out.com_vel.head<2>() / omega) -
+                                  (ref.com.head<2>() + ref.com_vel.head<2>() / omega));
+        if (adjust.norm() > options_.max_step_adjust) {
+          adjust *= options_.max_step_adjust / adjust.norm();
+        }
+        target_pos.head<2>() += adjust;
+      }
+      const Eigen::Quaterniond target_q = side == 0 ? ref.left_foot_quat : ref.right_foot_quat;
+      const Eigen::Vector3d ref_vel = side == 0 ? ref.left_foot_vel : ref.right_foot_vel;
+      const Eigen::Vector3d ref_w = side == 0 ? ref.left_foot_angvel : ref.right_foot_angvel;
+      const Eigen::Matrix3d rot = BodyRotation(d, body);
+      AccelerationTask task;
+      task.jacobian = j;
+      task.target.resize(6);
+      task.target.head<3>() = clip_norm(options_.swing_kp * (target_pos - BodyPos(d, body)) +
+                                            options_.swing_kd * (ref_vel - vel.head<3>()),
+                                        5 * options_.max_linear_acc);
+      task.target.tail<3>() =
+          clip_norm(options_.swing_rot_kp * Log(target_q * Eigen::Quaterniond(rot).conjugate()) +
+                        options_.swing_rot_kd * (ref_w - vel.tail<3>()),
+                    5 * options_.max_angular_acc);
+      task.weight = options_.swing_weight;
+      qp.tasks.push_back(std::move(task));
+    }
+  }
   out.contacts = SolveWholeBody(qp, options_.contact);
   const Eigen::VectorXd& tau_joints = out.contacts.torque;
 
@@ -326,7 +437,11 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
   if (options_.feed_forward) {
     for (int j = 0; j < sim::kNumJoints; ++j) {
       const double lim = options_.tau_limit * effort_[j];
-      out.ff_saturation = std::max(out.ff_saturation, std::abs(tau_joints[j]) / effort_[j]);
+      const double sat = std::abs(tau_joints[j]) / effort_[j];
+      if (sat > out.ff_saturation) {
+        out.ff_saturation = sat;
+        out.ff_saturation_joint = j;
+      }
       cmd.tau[j] = std::clamp(tau_joints[j], -lim, lim);
     }
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dart/core/error.h"
+#include "dart/core/paths.h"
 #include "dart/kinematics/clip_ik.h"
 #include "dart/motion/finite_difference.h"
 #include "dart/sim/contacts.h"
@@ -39,16 +40,45 @@ WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
       section.GetDouble("acceleration_scale", o.acceleration_scale, Range::Between(0, 1));
   o.stance_height = section.GetDouble("stance_height", o.stance_height, Range::Between(0, 0.3));
   o.stance_speed = section.GetDouble("stance_speed", o.stance_speed, Range::Between(0, 5));
+  o.load_ramp = section.GetDouble("load_ramp", o.load_ramp, Range::Between(0, 1));
   o.hand_loads = section.GetBool("hand_loads", o.hand_loads);
+  o.grip_depth = section.GetDouble("grip_depth", o.grip_depth, Range::Between(0, 0.1));
   o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
+  o.filter = section.GetBool("filter", o.filter);
+  o.filter_config = section.GetString("filter_config", o.filter_config);
+  if (o.filter) {
+    const std::filesystem::path path = std::filesystem::path(o.filter_config).is_absolute()
+                                           ? std::filesystem::path(o.filter_config)
+                                           : ConfigPath(o.filter_config);
+    o.filter_options = filter::FilterOptions::FromConfig(Config::Load(path.string()));
+  }
   o.controller = control::WbcOptions::FromConfig(section);  // checks unknown keys
   return o;
 }
 
+WbcTracker::WbcTracker()
+    : WbcTracker(WbcTrackerOptions::FromConfig(Config::Parse("{}", "<wbc defaults>"))) {}
+
 WbcTracker::WbcTracker(WbcTrackerOptions options) : options_(std::move(options)) {}
 
-void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
+void WbcTracker::Reset(const motion::Clip& raw_reference, int /*start_frame*/,
                        const sim::Scene& scene) {
+  static const robot::RobotModel robot = robot::RobotModel::Load();
+  filter_report_ = nlohmann::json();
+  if (options_.filter) {
+    std::optional<tasks::BoxSpec> box;
+    if (scene.has_box()) {
+      box = tasks::BoxSpec{scene.options().box_size, scene.options().box_mass,
+                           scene.options().box_friction};
+    }
+    filter::FilterResult filtered =
+        filter::FilterReference(raw_reference, robot, options_.filter_options, box);
+    filter_report_ = filtered.report.ToJson();
+    tracked_ = std::move(filtered.clip);
+  } else {
+    tracked_ = raw_reference;
+  }
+  const motion::Clip& reference = tracked_;
   if (controller_ == nullptr || model_ != scene.model()) {
     controller_ = std::make_unique<control::WholeBodyController>(scene.model(), scene.joints(),
                                                                  options_.controller);
@@ -77,7 +107,6 @@ void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
       fo.box_size = scene.options().box_size;
       fo.box_mass = scene.options().box_mass;
     }
-    static const robot::RobotModel robot = robot::RobotModel::Load();
     score = feasibility::ScoreClip(reference, robot, fo, "wbc reference");
   }
   for (int t = 0; t < frames; ++t) {
@@ -107,6 +136,10 @@ void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
   const motion::RowMatrix ddq = Smooth(motion::Differentiate(dq, fps), half);
   motion::RowMatrix com(frames, 3);
   std::vector<std::array<Eigen::Vector3d, 2>> feet(static_cast<size_t>(frames));
+  std::vector<std::array<Eigen::Quaterniond, 2>> feet_q(static_cast<size_t>(frames));
+  hands_in_box_.assign(static_cast<size_t>(frames),
+                       {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  motion::RowMatrix feet_pos(frames, 6), feet_quat(frames, 8), torso_quat(frames, 4);
   const mjModel* m = scene.model();
   Eigen::VectorXd qpos = Eigen::Map<const Eigen::VectorXd>(scene.data()->qpos, m->nq);
   const int root_adr = scene.ids().root_qpos;
@@ -119,7 +152,27 @@ void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
     }
     com.row(t) = controller_->Com(qpos).transpose();
     feet[static_cast<size_t>(t)] = controller_->FootPositions();
+    feet_q[static_cast<size_t>(t)] = controller_->FootOrientations();
+    const Eigen::Quaterniond tq = controller_->TorsoOrientation();
+    if (reference.has_object()) {
+      const std::array<Eigen::Vector3d, 2> hp = controller_->HandPositions();
+      const Eigen::Quaterniond bq = reference.ObjectQuat(t);
+      for (int h = 0; h < 2; ++h) {
+        hands_in_box_[static_cast<size_t>(t)][static_cast<size_t>(h)] =
+            bq.conjugate() * (hp[static_cast<size_t>(h)] - reference.ObjectPos(t));
+      }
+    }
+    torso_quat.row(t) << tq.w(), tq.x(), tq.y(), tq.z();
+    for (int f = 0; f < 2; ++f) {
+      feet_pos.block<1, 3>(t, 3 * f) =
+          feet[static_cast<size_t>(t)][static_cast<size_t>(f)].transpose();
+      const Eigen::Quaterniond& q = feet_q[static_cast<size_t>(t)][static_cast<size_t>(f)];
+      feet_quat.block<1, 4>(t, 4 * f) << q.w(), q.x(), q.y(), q.z();
+    }
   }
+  const motion::RowMatrix feet_vel = motion::Differentiate(feet_pos, fps);
+  const motion::RowMatrix feet_w = motion::AngularVelocities(feet_quat, fps);
+  const motion::RowMatrix torso_w = motion::AngularVelocities(torso_quat, fps);
   const motion::RowMatrix com_vel = motion::Differentiate(com, fps);
   const motion::RowMatrix com_acc = Smooth(motion::Differentiate(com_vel, fps), half);
   box_acc_.resize(0, 3);
@@ -128,6 +181,32 @@ void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
     box_acc_ =
         Smooth(motion::Differentiate(motion::Differentiate(reference.object_pos, fps), fps), half);
   }
+
+  // Load ramps: frames since the stance began and until it ends (a stance that touches either
+  // end of the clip is taken as lasting beyond it).
+  auto loads = [&](const std::vector<bool>& stance) {
+    std::vector<double> load(static_cast<size_t>(frames), 1.0);
+    const double ramp = options_.load_ramp * fps;
+    if (ramp <= 0) return load;
+    int t = 0;
+    while (t < frames) {
+      if (!stance[static_cast<size_t>(t)]) {
+        ++t;
+        continue;
+      }
+      int e = t;
+      while (e + 1 < frames && stance[static_cast<size_t>(e + 1)]) ++e;
+      for (int k = t; k <= e; ++k) {
+        const double since = t == 0 ? 1e9 : k - t + 1;
+        const double until = e == frames - 1 ? 1e9 : e - k + 1;
+        load[static_cast<size_t>(k)] = std::min(1.0, std::min(since, until) / ramp);
+      }
+      t = e + 1;
+    }
+    return load;
+  };
+  const std::vector<double> left_load = loads(left_stance_);
+  const std::vector<double> right_load = loads(right_stance_);
 
   refs_.assign(static_cast<size_t>(frames), control::WbcReference{});
   for (int t = 0; t < frames; ++t) {
@@ -146,6 +225,17 @@ void WbcTracker::Reset(const motion::Clip& reference, int /*start_frame*/,
     r.com_acc = as * com_acc.row(t).transpose();
     r.left_foot = feet[static_cast<size_t>(t)][0];
     r.right_foot = feet[static_cast<size_t>(t)][1];
+    r.torso_quat =
+        Eigen::Quaterniond(torso_quat(t, 0), torso_quat(t, 1), torso_quat(t, 2), torso_quat(t, 3));
+    r.torso_angvel = torso_w.row(t).transpose();
+    r.left_foot_quat = feet_q[static_cast<size_t>(t)][0];
+    r.right_foot_quat = feet_q[static_cast<size_t>(t)][1];
+    r.left_foot_vel = feet_vel.block<1, 3>(t, 0).transpose();
+    r.right_foot_vel = feet_vel.block<1, 3>(t, 3).transpose();
+    r.left_foot_angvel = feet_w.block<1, 3>(t, 0).transpose();
+    r.right_foot_angvel = feet_w.block<1, 3>(t, 3).transpose();
+    r.left_load = left_load[static_cast<size_t>(t)];
+    r.right_load = right_load[static_cast<size_t>(t)];
     r.left_stance = left_stance_[static_cast<size_t>(t)];
     r.right_stance = right_stance_[static_cast<size_t>(t)];
   }
@@ -157,6 +247,29 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   const int t = std::clamp(frame, 0, static_cast<int>(refs_.size()) - 1);
   control::WbcReference ref = refs_[static_cast<size_t>(t)];
   const auto k = static_cast<size_t>(t);
+  if (hands_on_box_[k] && scene.has_box()) {
+    // Hands to their places on the box where the box actually is, pressed into it.
+    const mjData* d = scene.data();
+    const int box = scene.ids().box_body;
+    const Eigen::Vector3d centre(d->xpos[3 * box], d->xpos[3 * box + 1], d->xpos[3 * box + 2]);
+    const Eigen::Quaterniond bq = scene.BodyQuat(box);
+    for (int h = 0; h < 2; ++h) {
+      const Eigen::Vector3d local = hands_in_box_[k][static_cast<size_t>(h)];
+      Eigen::Vector3d in = -local;
+      in.z() = 0;
+      const Eigen::Vector3d pressed =
+          local + (in.norm() > 1e-6 ? Eigen::Vector3d(options_.grip_depth * in.normalized())
+                                    : Eigen::Vector3d::Zero());
+      const Eigen::Vector3d target = centre + bq * pressed;
+      if (h == 0) {
+        ref.has_left_hand_target = true;
+        ref.left_hand_target = target;
+      } else {
+        ref.has_right_hand_target = true;
+        ref.right_hand_target = target;
+      }
+    }
+  }
   if (options_.hand_loads && hands_on_box_[k] && scene.has_box()) {
     const sim::ContactSummary c = sim::QueryContacts(scene);
     if (c.both_hands_box()) {
@@ -190,6 +303,7 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   entry.residual_force = out.contacts.ResidualForce();
   entry.residual_moment = out.contacts.ResidualMoment();
   entry.ff_saturation = out.ff_saturation;
+  entry.ff_saturation_joint = out.ff_saturation_joint;
   entry.com_error = (out.com - ref.com).norm();
   entry.left_contact = out.left_contact;
   entry.right_contact = out.right_contact;
@@ -206,7 +320,7 @@ nlohmann::json WbcTracker::Diagnostics() const {
   nlohmann::json j;
   if (log_.empty()) return nlohmann::json::object();
   double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0;
-  int no_contact = 0, loaded = 0;
+  int no_contact = 0, loaded = 0, sat_joint = -1, saturated_steps = 0;
   std::vector<double> com_err, res_f, res_m;
   std::vector<int> feet, stance;
   for (const WbcStepLog& e : log_) {
@@ -215,7 +329,11 @@ nlohmann::json WbcTracker::Diagnostics() const {
     max_f = std::max(max_f, e.residual_force);
     max_m = std::max(max_m, e.residual_moment);
     max_com = std::max(max_com, e.com_error);
-    max_sat = std::max(max_sat, e.ff_saturation);
+    if (e.ff_saturation > max_sat) {
+      max_sat = e.ff_saturation;
+      sat_joint = e.ff_saturation_joint;
+    }
+    saturated_steps += e.ff_saturation > 1.0 ? 1 : 0;
     no_contact += e.contact_points == 0 ? 1 : 0;
     loaded += e.hand_load ? 1 : 0;
     com_err.push_back(e.com_error);
@@ -228,12 +346,16 @@ nlohmann::json WbcTracker::Diagnostics() const {
   }
   const double n = static_cast<double>(log_.size());
   j["steps"] = log_.size();
+  if (!filter_report_.is_null()) j["filter"] = filter_report_;
   j["mean_residual_force_n"] = sum_f / n;
   j["max_residual_force_n"] = max_f;
   j["mean_residual_moment_nm"] = sum_m / n;
   j["max_residual_moment_nm"] = max_m;
   j["max_com_error_m"] = max_com;
   j["max_feed_forward_saturation"] = max_sat;
+  j["max_feed_forward_saturation_joint"] =
+      sat_joint >= 0 ? std::string(robot::kJointNames[static_cast<size_t>(sat_joint)]) : "";
+  j["steps_beyond_effort"] = saturated_steps;  // some joint's feed-forward above its limit
   j["steps_without_contact"] = no_contact;
   j["steps_with_hand_load"] = loaded;
   j["per_step"] = {{"com_error_m", com_err},

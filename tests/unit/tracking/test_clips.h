@@ -33,6 +33,7 @@ inline motion::Clip StandingClip(int frames) {
 #include <cmath>
 #include <numbers>
 
+#include "dart/balance/preview_controller.h"
 #include "dart/kinematics/clip_ik.h"
 #include "dart/kinematics/whole_body_ik.h"
 
@@ -80,6 +81,80 @@ motion::Clip IkClip(int frames, ComShift com_shift, PelvisDrop pelvis_drop, Righ
   out.contacts = motion::RowMatrix::Ones(frames, 2);
   for (int t = 0; t < frames; ++t) {
     if (right_lift(t / clip.fps) > 1e-3) out.contacts(t, 1) = 0.0;
+  }
+  return out;
+}
+
+// Stepping in place, dynamically feasible by construction: the ZMP reference moves to the sole
+// that stays down (double support `ds` s, single support `ss` s, `steps` steps, right foot
+// first, `lift` m of foot clearance), ZMP preview control gives the CoM path, whole-body IK the
+// joints. Contact columns as IkClip.
+inline motion::Clip SteppingClip(int steps, double ds = 0.2, double ss = 0.5, double lift = 0.05) {
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  const kinematics::WholeBodyIk ik(robot);
+  const Eigen::VectorXd q0 = robot.DefaultQpos();
+  const Eigen::Vector3d com0 = ik.Com(q0);
+  const Eigen::Vector3d left0 = ik.SitePosition(q0, "left_foot");
+  const Eigen::Vector3d right0 = ik.SitePosition(q0, "right_foot");
+  const double lead = 1.0, tail = 1.0;  // s standing before and after
+  const double period = ds + ss;
+  const int frames = static_cast<int>((lead + steps * period + ds + tail) * 50.0);
+  // Per frame: which foot swings (0 none, 1 right, 2 left) and the swing phase.
+  std::vector<int> swing(static_cast<size_t>(frames), 0);
+  std::vector<double> phase(static_cast<size_t>(frames), 0.0);
+  balance::Trajectory2 zmp(frames, 2);
+  for (int t = 0; t < frames; ++t) {
+    const double s = t / 50.0 - lead;
+    Eigen::Vector2d p = com0.head<2>();
+    if (s >= 0 && s < steps * period + ds) {
+      const int k = static_cast<int>(s / period);
+      const double u = s - k * period;
+      const bool right_swings = k % 2 == 0;
+      const Eigen::Vector2d stance = (right_swings ? left0 : right0).head<2>();
+      const Eigen::Vector2d prev =
+          k == 0 ? com0.head<2>() : Eigen::Vector2d((right_swings ? right0 : left0).head<2>());
+      if (k >= steps) {
+        p = prev + (com0.head<2>() - prev) * Ramp(u, 0.0, ds);  // back to the middle
+      } else if (u < ds) {
+        p = prev + (stance - prev) * Ramp(u, 0.0, ds);
+      } else {
+        p = stance;
+        swing[static_cast<size_t>(t)] = right_swings ? 1 : 2;
+        phase[static_cast<size_t>(t)] = (u - ds) / ss;
+      }
+    }
+    zmp.row(t) = p.transpose();
+  }
+  balance::PreviewParams params;
+  params.com_height = com0.z();
+  const balance::ComTrajectory com = balance::PreviewController(params).Filter(zmp);
+  motion::Clip clip = StandingClip(frames);
+  const Eigen::Quaterniond left_q = ik.SiteOrientation(q0, "left_foot");
+  const Eigen::Quaterniond right_q = ik.SiteOrientation(q0, "right_foot");
+  const kinematics::ClipIkResult solved =
+      kinematics::SolveClip(ik, clip, [&](int t, const motion::Clip&, const Eigen::VectorXd&) {
+        const auto k = static_cast<size_t>(t);
+        const double h = lift * std::sin(std::numbers::pi * phase[k]);
+        kinematics::IkProblem p;
+        p.targets.push_back(kinematics::Target::SitePosition(
+            "left_foot", left0 + Eigen::Vector3d(0, 0, swing[k] == 2 ? h : 0.0), 10.0));
+        p.targets.push_back(kinematics::Target::SiteOrientation("left_foot", left_q, 10.0));
+        p.targets.push_back(kinematics::Target::SitePosition(
+            "right_foot", right0 + Eigen::Vector3d(0, 0, swing[k] == 1 ? h : 0.0), 10.0));
+        p.targets.push_back(kinematics::Target::SiteOrientation("right_foot", right_q, 10.0));
+        p.targets.push_back(
+            kinematics::Target::Com(Eigen::Vector3d(com.pos(t, 0), com.pos(t, 1), com0.z())));
+        p.targets.push_back(
+            kinematics::Target::BodyOrientation("pelvis", Eigen::Quaterniond::Identity(), 0.1));
+        p.posture_reference = q0;
+        return p;
+      });
+  motion::Clip out = solved.clip;
+  out.contact_names = {"left_foot_floor", "right_foot_floor"};
+  out.contacts = motion::RowMatrix::Ones(frames, 2);
+  for (int t = 0; t < frames; ++t) {
+    if (swing[static_cast<size_t>(t)] == 1) out.contacts(t, 1) = 0.0;
+    if (swing[static_cast<size_t>(t)] == 2) out.contacts(t, 0) = 0.0;
   }
   return out;
 }

@@ -7,6 +7,8 @@
 
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/rollout.h"
 #include "test_clips.h"
@@ -16,13 +18,18 @@ namespace {
 
 using testing::StandingClip;
 
+// The controller alone, on the reference as given.
+WbcTrackerOptions NoFilter() {
+  return WbcTrackerOptions::FromConfig(Config::Parse("filter: false\n", "<test>"));
+}
+
 TEST(WbcTracker, StandsWithTheRealGainsWherePlaybackFalls) {
   const motion::Clip standing = StandingClip(250);  // 5 s
   sim::Scene scene;
   PlaybackTracker playback;
   const RolloutResult pd = RunRollout(scene, playback, standing);
   EXPECT_TRUE(pd.fell);
-  WbcTracker wbc;
+  WbcTracker wbc;  // with the filter (the default): a standing clip stays standing
   const RolloutResult r = RunRollout(scene, wbc, standing);
   EXPECT_TRUE(r.completed) << r.reason;
   EXPECT_EQ(r.frames, 250);
@@ -32,6 +39,10 @@ TEST(WbcTracker, StandsWithTheRealGainsWherePlaybackFalls) {
   EXPECT_LT(d["max_com_error_m"].get<double>(), 0.01);
   EXPECT_LT(d["mean_residual_force_n"].get<double>(), 3.0);  // measured 1.2 N
   EXPECT_EQ(d["steps_without_contact"].get<int>(), 0);
+  // The filter ran in Reset and reported.
+  ASSERT_TRUE(d.contains("filter"));
+  EXPECT_EQ(wbc.tracked_reference().frames(), 250);
+  EXPECT_EQ(wbc.tracked_reference().metadata.at("filtered"), "1");
 }
 
 TEST(WbcTracker, UsesTheReferenceContactColumns) {
@@ -40,7 +51,7 @@ TEST(WbcTracker, UsesTheReferenceContactColumns) {
   standing.contacts = motion::RowMatrix::Ones(20, 2);
   standing.contacts.col(1).segment(5, 10).setZero();  // the right foot is "lifted" 5..14
   sim::Scene scene;
-  WbcTracker wbc;
+  WbcTracker wbc(NoFilter());
   wbc.Reset(standing, 0, scene);
   ASSERT_EQ(wbc.right_stance().size(), 20u);
   EXPECT_TRUE(wbc.right_stance()[4]);
@@ -49,7 +60,7 @@ TEST(WbcTracker, UsesTheReferenceContactColumns) {
   EXPECT_TRUE(wbc.right_stance()[15]);
   EXPECT_TRUE(wbc.left_stance()[10]);
   // Without the columns the feasibility rule finds both soles on the floor.
-  WbcTracker detect;
+  WbcTracker detect(NoFilter());
   detect.Reset(StandingClip(20), 0, scene);
   for (int t = 0; t < 20; ++t) {
     EXPECT_TRUE(detect.left_stance()[static_cast<size_t>(t)]);
@@ -75,6 +86,18 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(a.max_linear_acc, b.max_linear_acc);
   EXPECT_EQ(a.max_angular_acc, b.max_angular_acc);
   EXPECT_EQ(a.max_joint_acc, b.max_joint_acc);
+  EXPECT_EQ(a.com_weight, b.com_weight);
+  EXPECT_EQ(a.torso_weight, b.torso_weight);
+  EXPECT_EQ(a.hand_weight, b.hand_weight);
+  EXPECT_EQ(a.hand_kp, b.hand_kp);
+  EXPECT_EQ(a.hand_kd, b.hand_kd);
+  EXPECT_EQ(a.swing_weight, b.swing_weight);
+  EXPECT_EQ(a.swing_kp, b.swing_kp);
+  EXPECT_EQ(a.swing_kd, b.swing_kd);
+  EXPECT_EQ(a.swing_rot_kp, b.swing_rot_kp);
+  EXPECT_EQ(a.swing_rot_kd, b.swing_rot_kd);
+  EXPECT_EQ(a.step_gain, b.step_gain);
+  EXPECT_EQ(a.max_step_adjust, b.max_step_adjust);
   EXPECT_EQ(a.joint_kp, b.joint_kp);
   EXPECT_EQ(a.joint_kd, b.joint_kd);
   EXPECT_EQ(a.kp_scale, b.kp_scale);
@@ -96,7 +119,12 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(file.stance_height, code.stance_height);
   EXPECT_EQ(file.stance_speed, code.stance_speed);
   EXPECT_EQ(file.hand_loads, code.hand_loads);
+  EXPECT_EQ(file.load_ramp, code.load_ramp);
+  EXPECT_EQ(a.unload_penalty, b.unload_penalty);
   EXPECT_EQ(file.grip_force, code.grip_force);
+  EXPECT_EQ(file.grip_depth, code.grip_depth);
+  EXPECT_EQ(file.filter, code.filter);
+  EXPECT_EQ(file.filter_config, code.filter_config);
 }
 
 TEST(WbcTracker, ActBeforeResetIsAnError) {
@@ -136,7 +164,7 @@ TEST(WbcTracker, TracksAFeasibleSquat) {
       [](double s) { return 0.12 * (Ramp(s, 0.5, 2.0) - Ramp(s, 2.2, 3.7)); },
       [](double) { return 0.0; });
   sim::Scene scene;
-  WbcTracker wbc;
+  WbcTracker wbc(NoFilter());
   const RolloutResult r = RunRollout(scene, wbc, squat);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(squat, r);
@@ -157,7 +185,7 @@ TEST(WbcTracker, BalancesOnOneFoot) {
       [](double) { return 0.0; },
       [](double s) { return 0.06 * (Ramp(s, 1.4, 1.9) - Ramp(s, 2.9, 3.4)); });
   sim::Scene scene;
-  WbcTracker wbc;
+  WbcTracker wbc(NoFilter());
   const RolloutResult r = RunRollout(scene, wbc, lift);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(lift, r);
@@ -166,6 +194,43 @@ TEST(WbcTracker, BalancesOnOneFoot) {
   // The right sole was off the floor in mid-lift (frame 120 = 2.4 s), the left one on it.
   EXPECT_EQ(r.rollout.contacts(120, 5), 0.0);
   EXPECT_EQ(r.rollout.contacts(120, 4), 1.0);
+}
+
+}  // namespace
+}  // namespace dart::tracking
+
+namespace dart::tracking {
+namespace {
+
+// Stepping in place (ZMP preview control + IK): dynamically feasible, tracked without a fall.
+TEST(WbcTracker, TracksFeasibleSteppingInPlace) {
+  const motion::Clip stepping = testing::SteppingClip(6);
+  sim::Scene scene;
+  WbcTracker wbc(NoFilter());
+  const RolloutResult r = RunRollout(scene, wbc, stepping);
+  EXPECT_TRUE(r.completed) << r.reason;
+  const Errors e = Compare(stepping, r);
+  // Measured 4.3 cm and 0.039 rad (2026-12-13).
+  EXPECT_LT(e.max_pelvis, 0.06);
+  EXPECT_LT(e.max_joint, 0.1);
+}
+
+}  // namespace
+}  // namespace dart::tracking
+
+namespace dart::tracking {
+namespace {
+
+// The shared demo (pick-and-place, with the 0.32 x 0.30 x 0.30 m box): the filter puts the hands
+// on the box faces and the controller grips it where it actually is: the box leaves the floor.
+TEST(WbcTracker, LiftsTheDemoBox) {
+  const motion::Clip demo = testing::DemoClip();
+  const auto task = tasks::LoadTask("pick_place");
+  const fitness::FitnessFunction fit;
+  WbcTracker wbc;
+  const EvalReport report = EvaluateReference(*task, wbc, demo, fit);
+  EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 10);
+  EXPECT_GT(report.errors.box_max_lift, 0.2);  // measured 0.53 m (2026-12-13)
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // acceleration a (n dofs, the first 6 the unactuated floating base) and non-negative
 // friction-pyramid coefficients lambda at the contact points (forces f = D lambda):
 //
-//   min  ||W^(1/2) (a - a_des)||^2 + rho ||M_b a + h_b - k_b - J_b' D lambda||^2 + eps ||lambda||^2
+//   min  ||W^(1/2) (a - a_des)||^2 + sum_t w_t ||J_t a - b_t||^2
+//        + rho ||M_b a + h_b - k_b - J_b' D lambda||^2 + eps ||lambda||^2
 //   s.t. C a = c                 (stance feet do not accelerate: contact consistency)
 //        lambda >= 0             (forces inside the pyramids inscribed in the friction cones)
 //
@@ -44,6 +45,17 @@ struct ContactPoint {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   // 3 x n translational Jacobian of the point (world frame), n the robot's dofs, base first.
   Eigen::MatrixXd jacobian;
+  // Extra force regulariser of this point (per N^2, added to eps): a point being unloaded
+  // (a foot about to lift off, or just touching down) carries only what the others cannot.
+  double regularisation = 0.0;
+};
+
+// A weighted acceleration task: weight ||J a - target||^2 joins the objective (e.g. the CoM
+// acceleration, a swing foot's acceleration).
+struct AccelerationTask {
+  Eigen::MatrixXd jacobian;  // r x n
+  Eigen::VectorXd target;    // r
+  double weight = 1.0;
 };
 
 struct WholeBodyProblem {
@@ -54,6 +66,7 @@ struct WholeBodyProblem {
   std::vector<ContactPoint> points;
   Eigen::MatrixXd constraint;      // m x n: C (m = 0: none)
   Eigen::VectorXd constraint_rhs;  // m: c
+  std::vector<AccelerationTask> tasks;
 };
 
 struct ContactSolution {

@@ -51,6 +51,23 @@ struct WbcOptions {
   double max_linear_acc = 10.0;   // m/s^2
   double max_angular_acc = 50.0;  // rad/s^2
   double max_joint_acc = 200.0;   // rad/s^2, per joint
+  // Task-space terms of the QP (weight 0: off). CoM: its acceleration follows the balance law
+  // (capture point in x-y, com_kp_z / com_kd_z in z). Swing soles: their pose follows the
+  // reference's (shifted with the stance soles like the CoM) by a PD at the acceleration level.
+  double com_weight = 10.0;
+  double torso_weight = 10.0;
+  // Hands with a target (WbcReference::*_hand_target, e.g. on the box while holding it): PD on
+  // the hand collision-geom centre at the acceleration level.
+  double hand_weight = 1.0;
+  double hand_kp = 400.0, hand_kd = 40.0;  // the torso's orientation (PD with rot_kp, rot_kd)
+  double swing_weight = 10.0;
+  double swing_kp = 400.0, swing_kd = 40.0;          // position, 1/s^2 and 1/s
+  double swing_rot_kp = 400.0, swing_rot_kd = 40.0;  // orientation
+  // Stepping strategy: a swing sole's target moves by step_gain times the capture-point error
+  // (x-y, clipped to max_step_adjust), so a robot that lags or leads its reference steps to
+  // where it can stop (capture point stepping).
+  double step_gain = 1.0;
+  double max_step_adjust = 0.15;  // m
   // Joint PD at the acceleration level (1/s^2, 1/s); 0 leaves joint feedback to the motor PD.
   double joint_kp = 0.0, joint_kd = 0.0;
   // Motor PD around the reference (scales of the joint table's kp and kd).
@@ -61,7 +78,10 @@ struct WbcOptions {
   double contact_height = 0.02;
   // Stance soles: desired sole acceleration = -contact_damping x sole velocity (1/s).
   double contact_damping = 20.0;
+  // Force regulariser of a sole at load l: unload_penalty ((1 - l) / max(l, 0.05))^2 per N^2.
+  double unload_penalty = 1e-4;
   bool feed_forward = true;  // false: PD only (for comparison)
+
   // The reference CoM is taken relative to the stance soles: shifted (x, y) by how far the
   // actual soles in contact are from the reference's, so drift in foot placement does not turn
   // into a CoM target beyond the actual support.
@@ -86,9 +106,23 @@ struct WbcReference {
   Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
   Eigen::Vector3d com_acc = Eigen::Vector3d::Zero();
   bool left_stance = true, right_stance = true;
-  // The reference's sole bodies (ankle roll links), world positions.
+  // How much of its share a stance sole may carry, 0..1 (1: fully; lower near lift-off and
+  // touch-down, so the load moves over smoothly instead of switching).
+  double left_load = 1.0, right_load = 1.0;
+  // The reference's sole bodies (ankle roll links): world positions, orientations, velocities.
   Eigen::Vector3d left_foot = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_foot = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond left_foot_quat = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond right_foot_quat = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d left_foot_vel = Eigen::Vector3d::Zero(), right_foot_vel = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond torso_quat = Eigen::Quaterniond::Identity();  // torso_link
+  Eigen::Vector3d torso_angvel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d left_foot_angvel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d right_foot_angvel = Eigen::Vector3d::Zero();
+  // Hand targets (world, hand collision-geom centres); used when has_*_hand_target.
+  bool has_left_hand_target = false, has_right_hand_target = false;
+  Eigen::Vector3d left_hand_target = Eigen::Vector3d::Zero();
+  Eigen::Vector3d right_hand_target = Eigen::Vector3d::Zero();
   // Known forces on the hands (world, N, at the hand geoms' centres): e.g. a held box's load.
   Eigen::Vector3d left_hand_force = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_hand_force = Eigen::Vector3d::Zero();
@@ -102,8 +136,9 @@ struct WbcOutput {
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // measured
   Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
   Eigen::Vector2d anchor_offset = Eigen::Vector2d::Zero();  // applied to the reference CoM
-  double ff_saturation = 0.0;  // largest |tau_ff| / effort before the limit
-  bool zmp_clamped = false;    // the capture-point law wanted a ZMP outside the support
+  double ff_saturation = 0.0;    // largest |tau_ff| / effort before the limit
+  int ff_saturation_joint = -1;  // its joint (canonical index)
+  bool zmp_clamped = false;      // the capture-point law wanted a ZMP outside the support
   Eigen::Vector2d zmp_desired = Eigen::Vector2d::Zero();
 };
 
@@ -120,6 +155,9 @@ class WholeBodyController {
   // call's qpos (left, right ankle roll link origins).
   Eigen::Vector3d Com(const Eigen::VectorXd& qpos);
   std::array<Eigen::Vector3d, 2> FootPositions() const;
+  std::array<Eigen::Quaterniond, 2> FootOrientations() const;
+  Eigen::Quaterniond TorsoOrientation() const;
+  std::array<Eigen::Vector3d, 2> HandPositions() const;  // hand collision-geom centres
   const WbcOptions& options() const { return options_; }
 
  private:
@@ -132,6 +170,7 @@ class WholeBodyController {
   WbcOptions options_;
   std::array<int, kRobotDofs> dofs_{};  // model dof index of robot dof i
   sim::JointVector kp_, kd_, effort_;
+  int torso_ = -1;
   int pelvis_ = -1, left_foot_ = -1, right_foot_ = -1, left_hand_ = -1, right_hand_ = -1;
   int root_qpos_ = -1;
   std::array<int, sim::kNumJoints> joint_qpos_{};

@@ -12,6 +12,7 @@
 
 #include "dart/control/whole_body_controller.h"
 #include "dart/feasibility/clip_feasibility.h"
+#include "dart/filter/dynamics_filter.h"
 #include "dart/tracking/tracker.h"
 
 namespace dart::tracking {
@@ -27,13 +28,25 @@ struct WbcTrackerOptions {
   // feasibility score's rule: lowest sole corner below the height, slower than the speed).
   double stance_height = 0.03;
   double stance_speed = 0.25;
+  // A sole's load ramps from 0 to 1 over this time after touch-down and back to 0 before
+  // lift-off (0: switch at once).
+  double load_ramp = 0.1;  // s
   bool hand_loads = true;  // box load on the hands while the reference holds it
   // While both hands touch the box (in the reference and in physics), each presses on it with
   // this force (N) along the line from the hand to the box centre: the grip that friction needs.
   double grip_force = 30.0;
+  // While the reference holds the box, the hands are driven to their reference places relative
+  // to the box where it actually is, pressed this much further into it (m).
+  double grip_depth = 0.02;
+  // Correct the reference with the dynamics filter (docs/filter.md) before tracking it; the
+  // rollout is still scored against the reference as given. filter_config: a YAML file (under
+  // configs/ when relative) with the filter's options.
+  bool filter = true;
+  std::string filter_config = "filter/default.yaml";
+  filter::FilterOptions filter_options;  // read from filter_config
 
   // Keys: every WbcOptions key plus acceleration_window, stance_height, stance_speed,
-  // hand_loads, grip_force.
+  // load_ramp, hand_loads, grip_force, grip_depth, filter, filter_config.
   static WbcTrackerOptions FromConfig(const Config& section);
 };
 
@@ -44,6 +57,7 @@ struct WbcStepLog {
   double residual_force = 0.0;   // N
   double residual_moment = 0.0;  // N m
   double ff_saturation = 0.0;
+  int ff_saturation_joint = -1;
   double com_error = 0.0;                            // m, measured vs reference CoM
   bool left_contact = false, right_contact = false;  // soles used as contacts
   bool hand_load = false;                            // box load applied on the hands
@@ -51,7 +65,8 @@ struct WbcStepLog {
 
 class WbcTracker : public Tracker {
  public:
-  explicit WbcTracker(WbcTrackerOptions options = {});
+  WbcTracker();  // the defaults, the filter's from configs/filter/default.yaml
+  explicit WbcTracker(WbcTrackerOptions options);
   std::string name() const override { return "wbc"; }
   void Reset(const motion::Clip& reference, int start_frame, const sim::Scene& scene) override;
   sim::PdCommand Act(const sim::Scene& scene, int frame) override;
@@ -62,6 +77,8 @@ class WbcTracker : public Tracker {
   // The stance schedule used (per reference frame).
   const std::vector<bool>& left_stance() const { return left_stance_; }
   const std::vector<bool>& right_stance() const { return right_stance_; }
+  // The reference actually tracked in the last Reset (the filtered one when filtering).
+  const motion::Clip& tracked_reference() const { return tracked_; }
 
  private:
   WbcTrackerOptions options_;
@@ -70,8 +87,12 @@ class WbcTracker : public Tracker {
   std::vector<control::WbcReference> refs_;
   std::vector<bool> left_stance_, right_stance_, hands_on_box_;
   motion::RowMatrix box_acc_;  // T x 3 (empty without an object)
+  // Per frame: the reference hands (geom centres) in the reference box's frame.
+  std::vector<std::array<Eigen::Vector3d, 2>> hands_in_box_;
   double box_mass_ = 0.0;
   std::vector<WbcStepLog> log_;
+  motion::Clip tracked_;
+  nlohmann::json filter_report_;
 };
 
 }  // namespace dart::tracking
