@@ -56,6 +56,8 @@ void PrintTable(const filter::FilterReport& r) {
   row_d("total sliding (m)", b.total_sliding, a.total_sliding);
   row_d("max penetration (m)", b.max_penetration, a.max_penetration);
   row_d("max torque excess (N m)", b.max_torque_excess, a.max_torque_excess);
+  row_d("max joint acceleration (rad/s^2)", r.max_joint_acceleration_before,
+        r.max_joint_acceleration_after);
   fmt::print("stance segments left {} right {} (frames {} / {}), hand holds {} / {} frames\n",
              r.left_stance_segments, r.right_stance_segments, r.left_stance_frames,
              r.right_stance_frames, r.left_hold_frames, r.right_hold_frames);
@@ -63,6 +65,8 @@ void PrintTable(const filter::FilterReport& r) {
       "max foot correction {:.4f} m / {:.4f} rad, max CoM shift {:.4f} m, max hand correction "
       "{:.4f} m\n",
       r.max_foot_correction, r.max_foot_rotation, r.max_com_shift, r.max_hand_correction);
+  fmt::print("max joint acceleration of the output: {} at frame {}\n",
+             r.max_joint_acceleration_joint, r.max_joint_acceleration_frame);
   fmt::print("passes:");
   for (size_t i = 0; i < r.passes.size(); ++i) {
     fmt::print(" [{}] zmp-out {} ik-fail {} shift {:.3f}", i, r.passes[i].zmp_outside_frames,

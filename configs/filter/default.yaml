@@ -17,10 +17,18 @@ stance:
   anchor: mean         # stance sole xy and yaw: mean over the segment (mean) or its first frame
   blend_frames: 8      # swing frames over which a stance correction fades out / in
   swing_clearance: 0.0 # m, a swing foot's lowest sole corner is kept at or above this height
+  max_tilt: 0.25       # rad, a frame whose reference sole is tilted more (heel strike, toe-off)
+                       # is not stance (flattening it would ask too much of the ankles)
+  ankle_limited: true  # flatten a stance sole only as far as the ankle pitch / roll joints reach
+                       # from their reference angles; keep the rest of the tilt, lowest corner on
+                       # the floor
+  ankle_margin: 0.02   # rad, ankle_limited: stay this far inside the ankle joint limits
 
 zmp:
   support_margin: 0.02 # m, the support polygon (cleaned stance soles) is shrunk by this
   smooth_frames: 5     # centred moving-average window of the ZMP correction (1: none)
+  max_correction: 0.1  # m, a frame's ZMP correction is clipped to this (near-zero vertical force
+                       # puts the ZMP metres away)
 
 preview:
   preview_time: 1.6    # s, preview horizon of the ZMP preview controller
@@ -29,6 +37,7 @@ preview:
   com_height: 0.0      # m, cart-table height; 0: the clip's mean CoM height
   iterations: 3        # preview + IK passes after the feet-only pass (the best pass is kept)
   gain: 1.0            # fraction of each pass's CoM offset applied
+  max_com_shift: 0.1   # m, the CoM xy target stays within this of the reference CoM
 
 ik:
   mode: whole_body                # whole_body: one IK with a CoM xy target; pelvis_shift: the
@@ -48,7 +57,10 @@ ik:
   hand_orientation_weight: 1.0    # hands at their reference orientations (0: none)
   orientation_weight: 0.0         # whole_body: pelvis and torso at their reference orientations
   orientation_tolerance: 0.3      # rad
-  posture_weight: 0.05            # pull of every dof towards the reference frame
+  posture_weight: 0.05            # pull of every dof towards the posture reference
+  posture_memory: 0.9             # posture reference = this x (previous frame's solution moved by
+                                  # the reference's motion) + (1 - this) x the reference frame
+                                  # (0: the reference frame; continuity of the IK solutions)
 
 hands:
   hold_distance: 0.05  # m, a hand holds while its reference collision-box centre is this close
@@ -58,6 +70,12 @@ hands:
                        # face's edges
   min_hold_frames: 5   # shorter holds (and gaps) are dropped (filled)
   blend_frames: 10     # frames over which a hand moves to / from the face
+
+smoothing:             # of every pass's IK solutions (ik.mode whole_body)
+  window: 5            # frames of each centred moving average over qpos (1: no smoothing)
+  repeat: 2            # how many times it is applied (2: a triangular window)
+  posture_weight: 0.5  # then every frame is re-solved from its smoothed pose (feet, CoM, hands
+                       # back on target) with this pull towards the smoothed pose
 
 scoring:               # the feasibility score used before, between and after passes
   stance_height: 0.03  # m (dart feasibility --stance-height)

@@ -69,3 +69,4 @@ grip_force: 30.0         # N, each hand presses on the box while both touch it
 # is scored against the reference as given.
 filter: true
 filter_config: filter/default.yaml   # under configs/ (or an absolute path)
+start_filtered: true     # the physics starts from the filtered first frame (soles flat on the floor)

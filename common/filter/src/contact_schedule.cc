@@ -103,4 +103,44 @@ Eigen::MatrixXd BlendCorrections(const std::vector<Segment>& segments,
   return out;
 }
 
+FadeWeights SegmentFades(const std::vector<Segment>& segments, int frames, int blend) {
+  FadeWeights out;
+  const size_t n = static_cast<size_t>(std::max(frames, 0));
+  out.prev.assign(n, -1);
+  out.next.assign(n, -1);
+  out.w_prev.assign(n, 0.0);
+  out.w_next.assign(n, 0.0);
+  for (size_t i = 0; i <= segments.size(); ++i) {
+    if (i < segments.size()) {
+      const Segment& s = segments[i];
+      if (s.begin < 0 || s.end > frames || s.begin >= s.end) {
+        Fail("contact schedule: segment [{}, {}) outside {} frames", s.begin, s.end, frames);
+      }
+      for (int t = s.begin; t < s.end; ++t) {
+        out.prev[static_cast<size_t>(t)] = static_cast<int>(i);
+        out.w_prev[static_cast<size_t>(t)] = 1.0;
+      }
+    }
+    const int begin = i == 0 ? 0 : segments[i - 1].end;
+    const int end = i == segments.size() ? frames : segments[i].begin;
+    if (begin >= end) continue;
+    const bool has_prev = i > 0, has_next = i < segments.size();
+    const int gap = end - begin;
+    const int b = std::max(1, std::min(blend, (has_prev && has_next) ? gap / 2 : gap));
+    for (int t = begin; t < end; ++t) {
+      const size_t u = static_cast<size_t>(t);
+      const int k = t - begin;  // 0 .. gap-1
+      if (has_prev) {
+        out.prev[u] = static_cast<int>(i) - 1;
+        out.w_prev[u] = 1.0 - SmoothStep((k + 1.0) / (b + 1.0));
+      }
+      if (has_next) {
+        out.next[u] = static_cast<int>(i);
+        out.w_next[u] = SmoothStep((b - (gap - 1 - k)) / (b + 1.0));
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace dart::filter

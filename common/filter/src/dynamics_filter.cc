@@ -183,7 +183,39 @@ struct FeetPlan {
   double max_correction = 0.0, max_rotation = 0.0;
 };
 
-FeetPlan PlanFeet(const std::vector<FrameKin>& ref, const Kinematics& kin, double fps,
+// The qpos addresses and limits of a foot's ankle pitch and roll joints.
+struct AnkleJoints {
+  int pitch = -1, roll = -1;
+  double pitch_lower = 0, pitch_upper = 0, roll_lower = 0, roll_upper = 0;
+};
+
+AnkleJoints FindAnkle(const robot::RobotModel& robot, size_t f) {
+  const std::string side = f == 0 ? "left" : "right";
+  AnkleJoints a;
+  for (const robot::JointInfo& j : robot.joints()) {
+    if (j.name == side + "_ankle_pitch_joint") {
+      a.pitch = j.qpos_adr;
+      a.pitch_lower = j.lower;
+      a.pitch_upper = j.upper;
+    } else if (j.name == side + "_ankle_roll_joint") {
+      a.roll = j.qpos_adr;
+      a.roll_lower = j.lower;
+      a.roll_upper = j.upper;
+    }
+  }
+  if (a.pitch < 0 || a.roll < 0) Fail("{}: no {}_ankle_pitch/roll_joint", robot.path(), side);
+  return a;
+}
+
+// Clamps a change `d` of a joint at `q` so that q + d stays `margin` inside [lower, upper]
+// (never past 0: a joint already beyond the margin is not pushed further).
+double ClampJointChange(double d, double q, double lower, double upper, double margin) {
+  const double lo = std::min(0.0, lower + margin - q), hi = std::max(0.0, upper - margin - q);
+  return std::clamp(d, lo, hi);
+}
+
+FeetPlan PlanFeet(const std::vector<FrameKin>& ref, const std::vector<Eigen::VectorXd>& ref_q,
+                  const robot::RobotModel& robot, const Kinematics& kin, double fps,
                   const FilterOptions& options) {
   const int frames = static_cast<int>(ref.size());
   const StanceOptions& so = options.stance;
@@ -192,6 +224,10 @@ FeetPlan PlanFeet(const std::vector<FrameKin>& ref, const Kinematics& kin, doubl
     Eigen::VectorXd height(frames), speed(frames);
     for (int t = 0; t < frames; ++t) {
       height[t] = LowestCorner(kin.foot(f), ref[U(t)].sole[f], ref[U(t)].sole_rot[f]);
+      // A strongly tilted sole (heel strike, toe-off) is not flattened: it counts as swing.
+      if (std::acos(std::clamp(ref[U(t)].sole_rot[f](2, 2), -1.0, 1.0)) > so.max_tilt) {
+        height[t] = std::numeric_limits<double>::infinity();
+      }
       // Horizontal speed of the lowest sole corner (as feasibility::ScoreClip measures it), or
       // of the fastest corner (a foot pivoting about one corner then counts as moving).
       const int a = std::max(0, t - 1), b = std::min(frames - 1, t + 1);
@@ -226,6 +262,10 @@ FeetPlan PlanFeet(const std::vector<FrameKin>& ref, const Kinematics& kin, doubl
     }
     // Corrections on the stance frames: position (3) and rotation vector (3), world frame.
     Eigen::MatrixXd corr = Eigen::MatrixXd::Zero(frames, 6);
+    // Each segment's first and last sole target (the swing blends into and out of them).
+    std::vector<Vec3> first_pos, last_pos;
+    std::vector<Mat3> first_rot, last_rot;
+    const AnkleJoints ankle = FindAnkle(robot, f);
     for (const Segment& s : segments) {
       Eigen::Vector2d xy = Eigen::Vector2d::Zero();
       double sin_sum = 0.0, cos_sum = 0.0;
@@ -241,22 +281,63 @@ FeetPlan PlanFeet(const std::vector<FrameKin>& ref, const Kinematics& kin, doubl
       const Mat3 target_rot =
           Eigen::AngleAxisd(std::atan2(sin_sum, cos_sum), Vec3::UnitZ()).toRotationMatrix();
       for (int t = s.begin; t < s.end; ++t) {
-        corr.block<1, 3>(t, 0) = (target - ref[U(t)].sole[f]).transpose();
-        corr.block<1, 3>(t, 3) =
-            RotationVector(target_rot * ref[U(t)].sole_rot[f].transpose()).transpose();
+        const Mat3& ref_rot = ref[U(t)].sole_rot[f];
+        Mat3 rot = target_rot;
+        if (so.ankle_limited) {
+          // The flattening in the sole frame: its x (roll) and y (pitch) parts are what the
+          // ankle roll and pitch joints must add; they are limited to what the joints can reach
+          // (the rest of the reference tilt is kept), the yaw part is left to the hips.
+          Vec3 local = RotationVector(ref_rot.transpose() * target_rot);
+          const Eigen::VectorXd& q = ref_q[U(t)];
+          local.x() = ClampJointChange(local.x(), q[ankle.roll], ankle.roll_lower, ankle.roll_upper,
+                                       so.ankle_margin);
+          local.y() = ClampJointChange(local.y(), q[ankle.pitch], ankle.pitch_lower,
+                                       ankle.pitch_upper, so.ankle_margin);
+          rot = ref_rot * FromRotationVector(local);
+        }
+        // The sole's lowest corner on the floor (z = 0 for a flat sole).
+        Vec3 pos = target;
+        pos.z() -= LowestCorner(kin.foot(f), pos, rot);
+        corr.block<1, 3>(t, 0) = (pos - ref[U(t)].sole[f]).transpose();
+        corr.block<1, 3>(t, 3) = RotationVector(rot * ref_rot.transpose()).transpose();
+        if (t == s.begin) {
+          first_pos.push_back(pos);
+          first_rot.push_back(rot);
+        }
+        if (t == s.end - 1) {
+          last_pos.push_back(pos);
+          last_rot.push_back(rot);
+        }
       }
     }
+    // The swing trajectory: the reference plus the blended corrections; near a stance it is
+    // blended, as a pose, into the stance anchor (zero sole velocity at touch-down and lift-off:
+    // a correction that is constant at the stance end would stop a moving foot in one frame).
     const Eigen::MatrixXd blended = BlendCorrections(segments, corr, so.blend_frames);
+    const FadeWeights fades = SegmentFades(segments, frames, so.blend_frames);
     for (int t = 0; t < frames; ++t) {
       const Vec3 dp = blended.block<1, 3>(t, 0).transpose();
       const Vec3 dr = blended.block<1, 3>(t, 3).transpose();
       Vec3 p = ref[U(t)].sole[f] + dp;
-      const Mat3 r = FromRotationVector(dr) * ref[U(t)].sole_rot[f];
+      Mat3 r = FromRotationVector(dr) * ref[U(t)].sole_rot[f];
       if (!plan.stance[f][U(t)]) {
+        Vec3 pose_dp = Vec3::Zero(), pose_dr = Vec3::Zero();
+        if (fades.prev[U(t)] >= 0 && fades.w_prev[U(t)] > 0) {
+          const size_t a = U(fades.prev[U(t)]);
+          pose_dp += fades.w_prev[U(t)] * (last_pos[a] - p);
+          pose_dr += fades.w_prev[U(t)] * RotationVector(last_rot[a] * r.transpose());
+        }
+        if (fades.next[U(t)] >= 0 && fades.w_next[U(t)] > 0) {
+          const size_t b = U(fades.next[U(t)]);
+          pose_dp += fades.w_next[U(t)] * (first_pos[b] - p);
+          pose_dr += fades.w_next[U(t)] * RotationVector(first_rot[b] * r.transpose());
+        }
+        p += pose_dp;
+        r = FromRotationVector(pose_dr) * r;
         const double low = LowestCorner(kin.foot(f), p, r);
         if (low < so.swing_clearance) p.z() += so.swing_clearance - low;
       } else {
-        p.z() = 0.0;  // exactly on the floor
+        p.z() -= LowestCorner(kin.foot(f), p, r);  // exactly on the floor
       }
       plan.pos[f][U(t)] = p;
       plan.rot[f][U(t)] = r;
@@ -273,6 +354,9 @@ struct HandsPlan {
   std::array<std::vector<bool>, 2> hold;
   std::array<std::vector<Vec3>, 2> origin;
   std::array<std::vector<Quat>, 2> rot;  // reference orientation (held while holding)
+  // 1 where the hand is free, 0 while it holds, smooth in between: how much of the CoM offset
+  // the hand target follows (a free hand moves with the body, a holding one stays on the box).
+  std::array<std::vector<double>, 2> follow;
   double max_correction = 0.0;
 };
 
@@ -348,6 +432,7 @@ HandsPlan PlanHands(const motion::Clip& clip, const std::vector<FrameKin>& ref,
     plan.origin[h].resize(U(frames));
     plan.rot[h].resize(U(frames));
     plan.hold[h].assign(U(frames), false);
+    plan.follow[h].assign(U(frames), 1.0);
     for (int t = 0; t < frames; ++t) {
       plan.origin[h][U(t)] = ref[U(t)].hand_origin[h];
       plan.rot[h][U(t)] = Quat(ref[U(t)].hand_rot[h]);
@@ -381,7 +466,9 @@ HandsPlan PlanHands(const motion::Clip& clip, const std::vector<FrameKin>& ref,
       }
     }
     const Eigen::MatrixXd blended = BlendCorrections(segments, corr, ho.blend_frames);
+    const FadeWeights fades = SegmentFades(segments, frames, ho.blend_frames);
     for (int t = 0; t < frames; ++t) {
+      plan.follow[h][U(t)] = 1.0 - std::max(fades.w_prev[U(t)], fades.w_next[U(t)]);
       plan.origin[h][U(t)] += blended.row(t).transpose();
       plan.max_correction = std::max(plan.max_correction, blended.row(t).norm());
     }
@@ -402,6 +489,28 @@ balance::Polygon Support(const FeetPlan& feet, const Kinematics& kin, int t) {
   return balance::ConvexHull(points);
 }
 
+// Centred moving average of qpos trajectories over `window` frames (shrunk at the ends), in the
+// tangent space of each frame (the free joint's quaternion is averaged properly).
+std::vector<Eigen::VectorXd> SmoothQpos(const mjModel* m, const std::vector<Eigen::VectorXd>& q,
+                                        int window) {
+  const int half = std::max(0, (window - 1) / 2);
+  const int n = static_cast<int>(q.size());
+  std::vector<Eigen::VectorXd> out(q.size());
+  Eigen::VectorXd v(m->nv), sum(m->nv);
+  for (int t = 0; t < n; ++t) {
+    const int lo = std::max(0, t - half), hi = std::min(n - 1, t + half);
+    sum.setZero();
+    for (int s = lo; s <= hi; ++s) {
+      mj_differentiatePos(m, v.data(), 1.0, q[U(t)].data(), q[U(s)].data());
+      sum += v;
+    }
+    sum /= (hi - lo + 1);
+    out[U(t)] = q[U(t)];
+    mj_integratePos(m, out[U(t)].data(), sum.data(), 1.0);
+  }
+  return out;
+}
+
 // Centred moving average over `window` frames (shrunk at the ends).
 balance::Trajectory2 Smooth(const balance::Trajectory2& x, int window) {
   const int half = std::max(0, (window - 1) / 2);
@@ -410,6 +519,25 @@ balance::Trajectory2 Smooth(const balance::Trajectory2& x, int window) {
   for (int t = 0; t < n; ++t) {
     const int lo = std::max(0, t - half), hi = std::min(n - 1, t + half);
     out.row(t) = x.middleRows(lo, hi - lo + 1).colwise().mean();
+  }
+  return out;
+}
+
+// The largest |q[t+1] - 2 q[t] + q[t-1]| fps^2 over the joints, its joint column and frame.
+struct JointAcceleration {
+  double value = 0.0;
+  int joint = 0, frame = 0;
+};
+JointAcceleration MaxJointAcceleration(const motion::Clip& clip) {
+  JointAcceleration out;
+  const double fps2 = clip.fps * clip.fps;
+  for (int t = 1; t + 1 < clip.frames(); ++t) {
+    for (Eigen::Index j = 0; j < clip.joint_pos.cols(); ++j) {
+      const double a = std::abs(clip.joint_pos(t + 1, j) - 2.0 * clip.joint_pos(t, j) +
+                                clip.joint_pos(t - 1, j)) *
+                       fps2;
+      if (a > out.value) out = {a, static_cast<int>(j), t};
+    }
   }
   return out;
 }
@@ -454,6 +582,10 @@ nlohmann::json FilterReport::ToJson() const {
   j["ik_failures"] = ik_failures;
   j["iterations_run"] = iterations_run;
   j["best_iteration"] = best_iteration;
+  j["max_joint_acceleration"] = {{"before", max_joint_acceleration_before},
+                                 {"after", max_joint_acceleration_after},
+                                 {"joint", max_joint_acceleration_joint},
+                                 {"frame", max_joint_acceleration_frame}};
   j["com_height"] = com_height;
   j["wall_s"] = wall_s;
   nlohmann::json passes_json = nlohmann::json::array();
@@ -496,7 +628,7 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
   }
 
   // Stages 1 and 4: the feet and hands targets (from the reference alone).
-  const FeetPlan feet = PlanFeet(ref, kin, reference.fps, options);
+  const FeetPlan feet = PlanFeet(ref, ref_q, robot, kin, reference.fps, options);
   const HandsPlan hands = PlanHands(reference, ref, kin, options, box);
   report.left_stance_segments = feet.segments[0];
   report.right_stance_segments = feet.segments[1];
@@ -544,7 +676,13 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
     }
     for (size_t h = 0; h < 2; ++h) {
       const bool hold = hands.hold[h][U(t)];
-      add(kinematics::Target::BodyPosition(kin.hand_body(h), hands.origin[h][U(t)],
+      // A free hand follows the CoM offset (it moves with the body).
+      Vec3 origin = hands.origin[h][U(t)];
+      if (!pelvis_shift) {
+        origin.head<2>() +=
+            hands.follow[h][U(t)] * (com_xy.row(t).transpose() - ref[U(t)].com.head<2>());
+      }
+      add(kinematics::Target::BodyPosition(kin.hand_body(h), origin,
                                            hold ? w.hold_weight : w.hand_weight),
           hold ? w.hold_tolerance : w.hand_tolerance);
       // Without it the wrist yaw is free (the target is the wrist yaw link's origin).
@@ -581,11 +719,20 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
     kinematics::ClipIkResult out;
     out.clip = reference;
     Eigen::VectorXd warm;
+    const mjModel* m = robot.model();
+    Eigen::VectorXd offset(m->nv);
     for (int t = 0; t < frames; ++t) {
       kinematics::IkProblem p = build(t, com_xy);
       Eigen::VectorXd posture = ref_q[U(t)];
-      Eigen::VectorXd init = t == 0 ? posture : warm;
+      if (t > 0 && w.posture_memory > 0) {
+        // The previous solution's offset from its reference frame, carried to this frame.
+        mj_differentiatePos(m, offset.data(), 1.0, ref_q[U(t - 1)].data(), warm.data());
+        offset *= w.posture_memory;
+        mj_integratePos(m, posture.data(), offset.data(), 1.0);
+      }
+      Eigen::VectorXd init = t == 0 ? ref_q[U(t)] : warm;
       if (pelvis_shift) {
+        posture.segment<7>(base) = ref_q[U(t)].segment<7>(base);
         posture.segment<2>(base) += root_offset.row(t).transpose();
         init.segment<2>(base) = posture.segment<2>(base);
         init.segment<4>(base + 3) = posture.segment<4>(base + 3);
@@ -595,10 +742,29 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
       p.posture_reference = posture;
       kinematics::IkResult r = ik.Solve(p, init);
       warm = r.qpos;
+      out.frames.push_back(std::move(r));
+    }
+    // Smoothing (whole-body mode): the solutions low-passed, then every frame re-solved from its
+    // smoothed pose with the smoothed pose as the posture reference, so that the feet, the CoM
+    // and the hands are back on their targets while the rest stays smooth.
+    if (!pelvis_shift && options.smoothing.window > 1) {
+      std::vector<Eigen::VectorXd> q(U(frames));
+      for (int t = 0; t < frames; ++t) q[U(t)] = out.frames[U(t)].qpos;
+      for (int k = 0; k < options.smoothing.repeat; ++k) {
+        q = SmoothQpos(robot.model(), q, options.smoothing.window);
+      }
+      for (int t = 0; t < frames; ++t) {
+        kinematics::IkProblem p = build(t, com_xy);
+        p.posture_reference = q[U(t)];
+        p.posture_weight = options.smoothing.posture_weight;
+        out.frames[U(t)] = ik.Solve(p, q[U(t)]);
+      }
+    }
+    for (int t = 0; t < frames; ++t) {
+      const kinematics::IkResult& r = out.frames[U(t)];
       kinematics::SetClipFrame(robot, r.qpos, out.clip, t);
       if (!r.converged) ++out.failed_frames;
       out.max_residual = std::max(out.max_residual, r.MaxResidual());
-      out.frames.push_back(std::move(r));
     }
     if (reference.has_bodies()) motion::ComputeForwardKinematics(robot.model(), out.clip);
     return out;
@@ -654,12 +820,15 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
     report.passes.push_back(stats);
     return pass;
   };
-  auto better = [](const feasibility::FeasibilitySummary& a,
-                   const feasibility::FeasibilitySummary& b) {
-    if (a.zmp_outside_frames != b.zmp_outside_frames) {
-      return a.zmp_outside_frames < b.zmp_outside_frames;
+  // Fewer IK failures first (a failed frame is a jump in the joint trajectories), then fewer
+  // ZMP-outside frames, then the smaller mean distance outside.
+  auto better = [](const Pass& a, const Pass& b) {
+    if (a.failed.frames != b.failed.frames) return a.failed.frames < b.failed.frames;
+    const feasibility::FeasibilitySummary &sa = a.score.summary, &sb = b.score.summary;
+    if (sa.zmp_outside_frames != sb.zmp_outside_frames) {
+      return sa.zmp_outside_frames < sb.zmp_outside_frames;
     }
-    return a.mean_zmp_outside < b.mean_zmp_outside;
+    return sa.mean_zmp_outside < sb.mean_zmp_outside;
   };
 
   // Pass 0: feet and hands only, the CoM xy kept where the reference has it.
@@ -686,7 +855,9 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
         supported[U(t)] = true;
         const balance::Point2 target =
             balance::Project(polygon, fr.zmp, options.zmp.support_margin);
-        correction.row(t) = (target - fr.zmp).transpose();
+        Eigen::Vector2d c = target - fr.zmp;
+        if (c.norm() > options.zmp.max_correction) c *= options.zmp.max_correction / c.norm();
+        correction.row(t) = c.transpose();
       }
       correction = Smooth(correction, options.zmp.smooth_frames);
       for (int t = 0; t < frames; ++t) {
@@ -698,14 +869,19 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
       for (int t = 0; t < frames; ++t) {
         const Eigen::VectorXd q = kinematics::ClipFrameQpos(robot, current.ik.clip, t);
         const Vec3 com = kin.At(q).com;
-        const Eigen::Vector2d dc = options.preview.gain * offset.pos.row(t).transpose();
+        Eigen::Vector2d dc = options.preview.gain * offset.pos.row(t).transpose();
+        // The target stays within max_com_shift of the reference CoM.
+        const Eigen::Vector2d ref_com = ref[U(t)].com.head<2>();
+        const Eigen::Vector2d total = com.head<2>() + dc - ref_com;
+        const double limit = options.preview.max_com_shift;
+        if (total.norm() > limit) dc = ref_com + total * (limit / total.norm()) - com.head<2>();
         com_target.row(t) = (com.head<2>() + dc).transpose();
         root_offset.row(t) += dc.transpose();
         shift = std::max(shift, dc.norm());
       }
       current = run_pass(com_target, root_offset, shift);
       report.iterations_run = it;
-      if (better(current.score.summary, best.score.summary)) {
+      if (better(current, best)) {
         best = current;
         best_index = it;
       }
@@ -724,6 +900,14 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
         std::max(report.max_com_shift, (com.head<2>() - ref[U(t)].com.head<2>()).norm());
   }
 
+  const JointAcceleration acc_before = MaxJointAcceleration(reference);
+  const JointAcceleration acc_after = MaxJointAcceleration(out);
+  report.max_joint_acceleration_before = acc_before.value;
+  report.max_joint_acceleration_after = acc_after.value;
+  report.max_joint_acceleration_frame = acc_after.frame;
+  report.max_joint_acceleration_joint =
+      acc_after.joint < robot.joints().size() ? robot.joints()[acc_after.joint].name : "";
+
   // Stage 5: the contact schedule and the metadata.
   out.contact_names = FilterContactNames();
   out.contacts = motion::RowMatrix::Zero(frames, 4);
@@ -734,7 +918,7 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
     out.contacts(t, 3) = hands.hold[1][U(t)] ? 1.0 : 0.0;
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.metadata["filtered"] = "1";
+  out.metadata["filtered"] = std::string("1");  // (not = "1": a GCC 12 -Wrestrict false positive)
   out.metadata["filter_zmp_outside_frames_before"] =
       std::to_string(report.before.zmp_outside_frames);
   out.metadata["filter_zmp_outside_frames_after"] = std::to_string(report.after.zmp_outside_frames);

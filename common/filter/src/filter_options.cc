@@ -28,6 +28,9 @@ FilterOptions FilterOptions::FromConfig(const Config& section) {
   s.blend_frames =
       static_cast<int>(st.GetInt("blend_frames", s.blend_frames, Range::Between(1, 1000)));
   s.swing_clearance = st.GetDouble("swing_clearance", s.swing_clearance, Range::Between(0, 0.2));
+  s.max_tilt = st.GetDouble("max_tilt", s.max_tilt, Range::Between(0, 3.2));
+  s.ankle_limited = st.GetBool("ankle_limited", s.ankle_limited);
+  s.ankle_margin = st.GetDouble("ankle_margin", s.ankle_margin, Range::Between(0, 0.5));
   if (s.exit_height < s.enter_height) {
     Fail(
         "{}: stance.exit_height {} is below stance.enter_height {} (hysteresis needs exit >= "
@@ -46,6 +49,8 @@ FilterOptions FilterOptions::FromConfig(const Config& section) {
       zs.GetDouble("support_margin", o.zmp.support_margin, Range::Between(0, 0.1));
   o.zmp.smooth_frames =
       static_cast<int>(zs.GetInt("smooth_frames", o.zmp.smooth_frames, Range::Between(1, 101)));
+  o.zmp.max_correction =
+      zs.GetDouble("max_correction", o.zmp.max_correction, Range::Between(0.001, 10));
 
   const Config ps = section.Section("preview", true);
   PreviewOptions& p = o.preview;
@@ -55,6 +60,7 @@ FilterOptions FilterOptions::FromConfig(const Config& section) {
   p.com_height = ps.GetDouble("com_height", p.com_height, Range::Between(0, 3));
   p.iterations = static_cast<int>(ps.GetInt("iterations", p.iterations, Range::Between(1, 20)));
   p.gain = ps.GetDouble("gain", p.gain, Range::Between(0, 2));
+  p.max_com_shift = ps.GetDouble("max_com_shift", p.max_com_shift, Range::Between(0, 1));
 
   const Config is = section.Section("ik", true);
   IkWeights& w = o.ik;
@@ -81,6 +87,7 @@ FilterOptions FilterOptions::FromConfig(const Config& section) {
   w.orientation_tolerance =
       is.GetDouble("orientation_tolerance", w.orientation_tolerance, Range::Between(1e-6, 3.2));
   w.posture_weight = is.GetDouble("posture_weight", w.posture_weight, Range::Between(0, 1));
+  w.posture_memory = is.GetDouble("posture_memory", w.posture_memory, Range::Between(0, 1));
 
   const Config hs = section.Section("hands", true);
   HandOptions& h = o.hands;
@@ -91,6 +98,12 @@ FilterOptions FilterOptions::FromConfig(const Config& section) {
       static_cast<int>(hs.GetInt("min_hold_frames", h.min_hold_frames, Range::Between(1, 1000)));
   h.blend_frames =
       static_cast<int>(hs.GetInt("blend_frames", h.blend_frames, Range::Between(1, 1000)));
+
+  const Config ms = section.Section("smoothing", true);
+  SmoothingOptions& m = o.smoothing;
+  m.window = static_cast<int>(ms.GetInt("window", m.window, Range::Between(1, 51)));
+  m.repeat = static_cast<int>(ms.GetInt("repeat", m.repeat, Range::Between(0, 10)));
+  m.posture_weight = ms.GetDouble("posture_weight", m.posture_weight, Range::Between(0, 100));
 
   const Config ss = section.Section("scoring", true);
   feasibility::FeasibilityOptions& f = o.scoring;

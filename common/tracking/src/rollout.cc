@@ -72,6 +72,13 @@ RolloutResult RunRollout(sim::Scene& scene, Tracker& tracker, const motion::Clip
 
   scene.SetState(reference, options.start_frame);
   tracker.Reset(reference, options.start_frame, scene);
+  if (const motion::Clip* start = tracker.StartReference()) {
+    if (start->frames() != reference.frames()) {
+      Fail("rollout: tracker '{}' starts from a clip of {} frames, the reference has {}",
+           tracker.name(), start->frames(), reference.frames());
+    }
+    scene.SetState(*start, options.start_frame);
+  }
   const sim::FallDetector fall(options.fall);
   Record(scene, 0, out);
   int rows = 1;

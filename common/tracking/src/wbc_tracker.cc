@@ -46,6 +46,7 @@ WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
   o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
   o.filter = section.GetBool("filter", o.filter);
   o.filter_config = section.GetString("filter_config", o.filter_config);
+  o.start_filtered = section.GetBool("start_filtered", o.start_filtered);
   if (o.filter) {
     const std::filesystem::path path = std::filesystem::path(o.filter_config).is_absolute()
                                            ? std::filesystem::path(o.filter_config)

@@ -1,4 +1,5 @@
-// Contact schedules: hysteresis, flicker removal, segments and the blended corrections.
+// Contact schedules: hysteresis, flicker removal, segments, the blended corrections and the
+// segment fade weights.
 #include "dart/filter/contact_schedule.h"
 
 #include <gtest/gtest.h>
@@ -52,6 +53,38 @@ TEST(ContactSchedule, BlendCorrectionsHoldsAndFades) {
   // A short gap goes straight from one correction to the next.
   const Eigen::MatrixXd c = BlendCorrections({{0, 5}, {8, 30}}, corr.setConstant(1.0), 4);
   for (int t = 0; t < frames; ++t) EXPECT_DOUBLE_EQ(c(t, 0), 1.0);
+}
+
+TEST(ContactSchedule, SegmentFadesNeverOverlapAndReachTheSegments) {
+  const int frames = 30;
+  // A long gap (5..20), a short one (22..25) and a tail after the last segment.
+  const std::vector<Segment> segments = {{0, 5}, {20, 22}, {25, 27}};
+  const FadeWeights f = SegmentFades(segments, frames, 4);
+  for (int t : {0, 4, 20, 21, 25, 26}) {
+    EXPECT_DOUBLE_EQ(f.w_prev[static_cast<size_t>(t)], 1.0) << t;
+    EXPECT_EQ(f.next[static_cast<size_t>(t)], -1) << t;
+  }
+  EXPECT_EQ(f.prev[5], 0);
+  EXPECT_EQ(f.next[5], 1);
+  for (int t = 5; t < 20; ++t) {
+    const size_t u = static_cast<size_t>(t);
+    // The fades never overlap: one of the weights is zero; the gap's middle is the reference.
+    EXPECT_EQ(f.w_prev[u] * f.w_next[u], 0.0) << t;
+    if (t >= 9 && t < 16) {
+      EXPECT_EQ(f.w_prev[u] + f.w_next[u], 0.0) << t;
+    }
+  }
+  // Near the segment ends the weight is close to 1 (smoothstep: zero slope at the segment).
+  EXPECT_GT(f.w_prev[5], 0.85);
+  EXPECT_GT(f.w_next[19], 0.85);
+  EXPECT_DOUBLE_EQ(f.w_prev[5], f.w_next[19]);
+  // The 3-frame gap fades over one frame on each side.
+  EXPECT_DOUBLE_EQ(f.w_prev[22], 0.5);
+  EXPECT_DOUBLE_EQ(f.w_prev[23] + f.w_next[23], 0.0);
+  EXPECT_DOUBLE_EQ(f.w_next[24], 0.5);
+  // After the last segment only the fade-out.
+  EXPECT_EQ(f.next[28], -1);
+  EXPECT_GT(f.w_prev[27], f.w_prev[29]);
 }
 
 }  // namespace

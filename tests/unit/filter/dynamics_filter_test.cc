@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <iostream>
 
@@ -206,13 +207,57 @@ TEST(DynamicsFilterOnData, WalkZmpInsideNoSliding) {
   const FilterResult r = FilterReference(clip, Robot(), FilterOptions{});
   const FilterReport& rep = r.report;
   std::cerr << rep.ToJson().dump(1) << "\n";
-  // Measured (docs/filter.md): ZMP outside 144 -> 24 frames, total sliding 0.27 -> 0 m.
+  // Measured (docs/filter.md): ZMP outside 144 -> 2 frames, total sliding 0.27 -> 0.05 m (the
+  // heel-strike and toe-off frames, tilted beyond stance.max_tilt, are swing for the filter and
+  // their lowest corner moves as the reference's does).
   EXPECT_GT(rep.before.zmp_outside_frames, 120);
-  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 2);
-  EXPECT_LT(rep.after.total_sliding, 0.005);
+  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 10);
+  EXPECT_LT(rep.after.total_sliding, 0.1);
   EXPECT_LT(rep.after.max_penetration, 1e-3);
-  EXPECT_LE(rep.ik_failed_frames, 5) << rep.ik_failures;
+  EXPECT_EQ(rep.ik_failed_frames, 0) << rep.ik_failures;
   EXPECT_EQ(rep.left_hold_frames + rep.right_hold_frames, 0);
+}
+
+// The largest second difference of the joint angles (rad/s^2 at the clip's fps).
+double MaxJointAcceleration(const motion::Clip& clip) {
+  const double fps2 = clip.fps * clip.fps;
+  double out = 0.0;
+  for (int t = 1; t + 1 < clip.frames(); ++t) {
+    const Eigen::ArrayXd a =
+        (clip.joint_pos.row(t + 1) - 2.0 * clip.joint_pos.row(t) + clip.joint_pos.row(t - 1))
+            .transpose()
+            .array()
+            .abs() *
+        fps2;
+    out = std::max(out, a.maxCoeff());
+  }
+  return out;
+}
+
+TEST(DynamicsFilterOnData, WalkTenToTwentyIsSmoothAndDynamicallyClean) {
+  // Walk 10-20 s: before the continuity terms, the ankle-limited flattening and the smoothing
+  // the filter left 51 IK failures, joint accelerations of 16,000 rad/s^2 and required forces
+  // of 29,000 N there.
+  motion::ImportOptions io;
+  io.start_s = 10;
+  io.end_s = 20;
+  const motion::Clip clip = motion::ImportClip(kWalk, io, Robot().model());
+  ASSERT_EQ(clip.frames(), 500);
+  const FilterResult r = FilterReference(clip, Robot(), FilterOptions{});
+  const FilterReport& rep = r.report;
+  EXPECT_EQ(rep.ik_failed_frames, 0) << rep.ik_failures;
+  const double acc_in = MaxJointAcceleration(clip), acc_out = MaxJointAcceleration(r.clip);
+  std::cerr << "max joint acceleration " << acc_in << " -> " << acc_out << " rad/s^2\n";
+  // Measured: 294 -> 418 rad/s^2; max required force 419 -> 505 N (robot weight 327 N), torque
+  // excess 0, ZMP outside 306 -> 42 frames.
+  EXPECT_LT(acc_out, 2.0 * acc_in);
+  EXPECT_DOUBLE_EQ(rep.max_joint_acceleration_before, acc_in);
+  EXPECT_DOUBLE_EQ(rep.max_joint_acceleration_after, acc_out);
+  EXPECT_LT(rep.after.max_required_force, 2.0 * rep.after.robot_weight);
+  EXPECT_LT(rep.after.max_torque_excess, 5.0) << rep.after.max_torque_excess_joint;
+  EXPECT_LT(rep.after.mean_residual_force, 2.0);
+  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 4);
+  EXPECT_LT(rep.after.max_penetration, 1e-3);
 }
 
 TEST(FilterOptions, DefaultConfigMatchesTheDefaults) {
@@ -227,6 +272,15 @@ TEST(FilterOptions, DefaultConfigMatchesTheDefaults) {
   EXPECT_DOUBLE_EQ(o.ik.foot_weight, d.ik.foot_weight);
   EXPECT_DOUBLE_EQ(o.hands.squeeze, d.hands.squeeze);
   EXPECT_DOUBLE_EQ(o.scoring.max_zmp_outside, d.scoring.max_zmp_outside);
+  EXPECT_DOUBLE_EQ(o.stance.max_tilt, d.stance.max_tilt);
+  EXPECT_EQ(o.stance.ankle_limited, d.stance.ankle_limited);
+  EXPECT_DOUBLE_EQ(o.stance.ankle_margin, d.stance.ankle_margin);
+  EXPECT_DOUBLE_EQ(o.zmp.max_correction, d.zmp.max_correction);
+  EXPECT_DOUBLE_EQ(o.preview.max_com_shift, d.preview.max_com_shift);
+  EXPECT_DOUBLE_EQ(o.ik.posture_memory, d.ik.posture_memory);
+  EXPECT_EQ(o.smoothing.window, d.smoothing.window);
+  EXPECT_EQ(o.smoothing.repeat, d.smoothing.repeat);
+  EXPECT_DOUBLE_EQ(o.smoothing.posture_weight, d.smoothing.posture_weight);
 }
 
 TEST(FilterOptions, ReadsValuesAndRejectsBadKeys) {
@@ -238,6 +292,17 @@ TEST(FilterOptions, ReadsValuesAndRejectsBadKeys) {
   EXPECT_FALSE(o.stance.anchor_mean);
   EXPECT_EQ(o.stance.min_stance_frames, 7);
   EXPECT_DOUBLE_EQ(o.hands.squeeze, 0.02);
+  const FilterOptions n = FilterOptions::FromConfig(
+      Config::Parse("stance:\n  max_tilt: 0.4\n  ankle_limited: false\nik:\n  posture_memory: 0\n"
+                    "smoothing:\n  window: 1\npreview:\n  max_com_shift: 0.05\n",
+                    "test"));
+  EXPECT_DOUBLE_EQ(n.stance.max_tilt, 0.4);
+  EXPECT_FALSE(n.stance.ankle_limited);
+  EXPECT_DOUBLE_EQ(n.ik.posture_memory, 0.0);
+  EXPECT_EQ(n.smoothing.window, 1);
+  EXPECT_DOUBLE_EQ(n.preview.max_com_shift, 0.05);
+  EXPECT_THROW(FilterOptions::FromConfig(Config::Parse("smoothing:\n  window: 0\n", "test")),
+               Error);
   try {
     FilterOptions::FromConfig(Config::Parse("stance:\n  enter_heigth: 0.1\n", "test"));
     FAIL() << "no error for an unknown key";

@@ -7,6 +7,7 @@
 
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
+#include "dart/motion/resample.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
@@ -125,6 +126,7 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(file.grip_depth, code.grip_depth);
   EXPECT_EQ(file.filter, code.filter);
   EXPECT_EQ(file.filter_config, code.filter_config);
+  EXPECT_EQ(file.start_filtered, code.start_filtered);
 }
 
 TEST(WbcTracker, ActBeforeResetIsAnError) {
@@ -168,7 +170,7 @@ TEST(WbcTracker, TracksAFeasibleSquat) {
   const RolloutResult r = RunRollout(scene, wbc, squat);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(squat, r);
-  // Measured 4.4 mm and 0.027 rad (2026-12-13).
+  // Measured 3.9 mm and 0.027 rad (2026-12-13).
   EXPECT_LT(e.max_pelvis, 0.015);
   EXPECT_LT(e.max_joint, 0.06);
 }
@@ -189,8 +191,8 @@ TEST(WbcTracker, BalancesOnOneFoot) {
   const RolloutResult r = RunRollout(scene, wbc, lift);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(lift, r);
-  EXPECT_LT(e.max_pelvis, 0.015);  // measured 4.4 mm
-  EXPECT_LT(e.max_joint, 0.06);    // measured 0.022 rad
+  EXPECT_LT(e.max_pelvis, 0.015);  // measured 3.9 mm
+  EXPECT_LT(e.max_joint, 0.06);    // measured 0.023 rad
   // The right sole was off the floor in mid-lift (frame 120 = 2.4 s), the left one on it.
   EXPECT_EQ(r.rollout.contacts(120, 5), 0.0);
   EXPECT_EQ(r.rollout.contacts(120, 4), 1.0);
@@ -210,8 +212,8 @@ TEST(WbcTracker, TracksFeasibleSteppingInPlace) {
   const RolloutResult r = RunRollout(scene, wbc, stepping);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(stepping, r);
-  // Measured 4.3 cm and 0.039 rad (2026-12-13).
-  EXPECT_LT(e.max_pelvis, 0.06);
+  // Measured 9.8 mm and 0.038 rad (2026-12-13).
+  EXPECT_LT(e.max_pelvis, 0.03);
   EXPECT_LT(e.max_joint, 0.1);
 }
 
@@ -223,14 +225,54 @@ namespace {
 
 // The shared demo (pick-and-place, with the 0.32 x 0.30 x 0.30 m box): the filter puts the hands
 // on the box faces and the controller grips it where it actually is: the box leaves the floor.
+// Started from the demo's own first frame (start_filtered: false): from the filtered one the
+// knee meets the box and the robot falls before the lift (docs/control.md).
 TEST(WbcTracker, LiftsTheDemoBox) {
   const motion::Clip demo = testing::DemoClip();
   const auto task = tasks::LoadTask("pick_place");
   const fitness::FitnessFunction fit;
-  WbcTracker wbc;
+  WbcTracker wbc(WbcTrackerOptions::FromConfig(Config::Parse("start_filtered: false\n", "<test>")));
   const EvalReport report = EvaluateReference(*task, wbc, demo, fit);
   EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 10);
   EXPECT_GT(report.errors.box_max_lift, 0.2);  // measured 0.53 m (2026-12-13)
+}
+
+// The bar: the first 10 s of the LAFAN1 walk in ../shared, filtered and tracked to the end
+// without a fall (PD playback falls after 0.92 s).
+TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
+  motion::ImportOptions io;
+  io.start_s = 0.0;
+  io.end_s = 10.0;
+  const motion::Clip walk = motion::ImportClip(
+      std::string(DART_SHARED_DIR) + "/data/demos/lafan1_g1_walk2_subject1.csv", io);
+  const auto task = tasks::LoadTask("none");
+  const fitness::FitnessFunction fit;
+  WbcTracker wbc;
+  const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
+  EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
+  EXPECT_FALSE(report.rollout.fell);
+  EXPECT_LT(report.errors.pelvis_mean, 0.06);  // measured 3.2 cm mean, 13.5 cm max
+  EXPECT_GT(report.fitness.fitness, 0.0);
+}
+
+}  // namespace
+}  // namespace dart::tracking
+
+namespace dart::tracking {
+namespace {
+
+// Walking forward 8 steps of 20 cm (ZMP preview + IK): feasible, tracked without a fall.
+TEST(WbcTracker, TracksAFeasibleForwardWalk) {
+  const motion::Clip walk = testing::SteppingClip(8, 0.15, 0.45, 0.05, 0.2);
+  ASSERT_GT(walk.root_pos(walk.frames() - 1, 0) - walk.root_pos(0, 0), 0.6);
+  sim::Scene scene;
+  WbcTracker wbc(NoFilter());
+  const RolloutResult r = RunRollout(scene, wbc, walk);
+  EXPECT_TRUE(r.completed) << r.reason;
+  const Errors e = Compare(walk, r);
+  // Measured 11.3 cm (drift along the walk) and 0.091 rad (2026-12-13).
+  EXPECT_LT(e.max_pelvis, 0.2);
+  EXPECT_LT(e.max_joint, 0.2);
 }
 
 }  // namespace

@@ -39,4 +39,16 @@ double SmoothStep(double s);
 Eigen::MatrixXd BlendCorrections(const std::vector<Segment>& segments,
                                  const Eigen::MatrixXd& on_segments, int blend);
 
+// Per-frame fade weights of the neighbouring segments (pose blending): frame t lies in segment
+// prev[t] (weight 1, next[t] = -1) or in a gap after segment prev[t] (-1: none) and before
+// segment next[t] (-1: none). In a gap, w_prev fades from 1 to 0 over its first b frames and
+// w_next from 0 to 1 over its last b frames, b = min(blend, gap / 2) (at least 1): they never
+// overlap, so a gap's middle frames have both weights 0, and both have zero slope at the
+// segment ends (smoothstep).
+struct FadeWeights {
+  std::vector<int> prev, next;
+  std::vector<double> w_prev, w_next;
+};
+FadeWeights SegmentFades(const std::vector<Segment>& segments, int frames, int blend);
+
 }  // namespace dart::filter

@@ -1,13 +1,16 @@
 // The dynamics filter (reference correction; Yamane & Nakamura 2003, Kajita et al. 2003): makes
 // a kinematic reference (retargeted mocap) dynamically consistent while keeping its intent.
-//   1. Feet: per foot, stance segments (hysteresis, minimum durations); in stance the sole is
-//      flat on the floor (z = 0, roll = pitch = 0) with xy and yaw held; in swing the correction
-//      fades from the previous stance to the next, the foot never below the floor.
+//   1. Feet: per foot, stance segments (hysteresis, minimum durations, strongly tilted frames
+//      excluded); in stance the sole is flat on the floor as far as the ankle joints reach, with
+//      xy and yaw held; in swing the correction fades from the previous stance to the next and
+//      the pose blends into the stance targets with zero velocity, the foot never below the floor.
 //   2. ZMP target: the multibody ZMP (feasibility::ScoreClip) projected into the cleaned
-//      support polygon shrunk by a margin; frames without stance are not corrected.
-//   3. CoM: the ZMP error through ZMP preview control on the cart-table model gives a CoM offset;
-//      whole-body IK per frame (feet, CoM xy, hands, posture; warm-started) realises it; the
-//      clip is re-scored and the loop iterated, the best pass kept.
+//      support polygon shrunk by a margin (per-frame correction clipped); frames without stance
+//      are not corrected.
+//   3. CoM: the ZMP error through ZMP preview control on the cart-table model gives a CoM offset
+//      (bounded); whole-body IK per frame (feet, CoM xy, hands, posture towards the previous
+//      solution; warm-started) realises it, the solutions are smoothed and re-solved; the clip
+//      is re-scored and the loop iterated, the best pass kept (fewest IK failures first).
 //   4. Hands: while the reference holds the box, the hand is targeted on the nearest box face,
 //      pressed `squeeze` inside it.
 //   5. The contact schedule (left_foot_floor, right_foot_floor, left_hand_box, right_hand_box)
@@ -52,7 +55,12 @@ struct FilterReport {
   int iterations_run = 0;
   int best_iteration = 0;  // 0: the feet-and-hands-only pass
   std::vector<PassStats> passes;
-  double com_height = 0.0;  // m, of the preview model
+  // rad/s^2: the largest second difference of any joint angle times fps^2, of the reference
+  // and of the output (a jump between IK solutions shows here first).
+  double max_joint_acceleration_before = 0.0, max_joint_acceleration_after = 0.0;
+  std::string max_joint_acceleration_joint;  // of the output
+  int max_joint_acceleration_frame = 0;      // of the output
+  double com_height = 0.0;                   // m, of the preview model
   double wall_s = 0.0;
 
   nlohmann::json ToJson() const;

@@ -26,12 +26,25 @@ struct StanceOptions {
   bool anchor_mean = true;       // stance xy/yaw: segment mean (true) or its first frame (false)
   int blend_frames = 8;          // swing frames over which a stance correction fades out / in
   double swing_clearance = 0.0;  // m, a swing foot's lowest sole corner stays at or above this
+  // A frame whose reference sole is tilted (roll/pitch) by more than this is not stance (heel
+  // strike, toe-off): flattening it would ask more of the ankles than their joint limits allow
+  // and make the IK jump between solutions.
+  double max_tilt = 0.25;  // rad
+  // A stance sole is flattened only as far as the ankle pitch and roll joints reach from their
+  // reference angles (ankle_margin inside their limits); the rest of the reference tilt is kept
+  // and the sole's lowest corner is put on the floor.
+  bool ankle_limited = true;
+  double ankle_margin = 0.02;  // rad
 };
 
 // Stage 2: the ZMP target.
 struct ZmpOptions {
   double support_margin = 0.02;  // m, the support polygon is shrunk by this
   int smooth_frames = 5;         // centred moving-average window of the ZMP correction (1: none)
+  // A frame's correction (target - ZMP) is clipped to this length before smoothing: where the
+  // vertical force nearly vanishes the ZMP is metres away, and its correction would make the CoM
+  // target jump.
+  double max_correction = 0.1;  // m
 };
 
 // Stage 3: the preview controller (dart::balance::PreviewParams) and the iterations.
@@ -43,6 +56,9 @@ struct PreviewOptions {
   int iterations = 3;       // preview + IK passes
   // Each pass applies this fraction of its CoM offset (1: the full Kajita correction).
   double gain = 1.0;
+  // The CoM xy target stays within this of the reference CoM (the iterations cannot run away
+  // where the IK cannot follow).
+  double max_com_shift = 0.1;  // m
 };
 
 // Whole-body IK weights (per squared residual unit, m or rad) and tolerances.
@@ -68,6 +84,10 @@ struct IkWeights {
   double orientation_weight = 0.0;
   double orientation_tolerance = 0.3;  // rad
   double posture_weight = 0.05;
+  // Continuity: the posture reference of frame t is posture_memory x (the previous frame's
+  // solution moved by the reference's motion from t-1 to t) + (1 - posture_memory) x the
+  // reference frame (0: the reference frame alone). It keeps the IK on one solution branch.
+  double posture_memory = 0.9;
 };
 
 // Stage 4: hands on the box.
@@ -81,6 +101,17 @@ struct HandOptions {
   int blend_frames = 10;        // frames over which the hand moves to / from the face
 };
 
+// Smoothing of each pass's IK solutions (whole-body mode): `repeat` centred moving averages of
+// `window` frames over the joint trajectories (and the root), then every frame re-solved from
+// its smoothed pose (posture reference = the smoothed pose, `posture_weight`) so that the
+// feet, CoM and hands are back on their targets. It removes the single-frame jumps the IK makes
+// where a target is at the edge of its reach (e.g. an ankle at its limit).
+struct SmoothingOptions {
+  int window = 5;  // frames (1: no smoothing)
+  int repeat = 2;
+  double posture_weight = 0.5;
+};
+
 struct FilterOptions {
   bool clean_feet = true;    // stage 1
   bool correct_zmp = true;   // stages 2-3
@@ -90,6 +121,7 @@ struct FilterOptions {
   PreviewOptions preview;
   IkWeights ik;
   HandOptions hands;
+  SmoothingOptions smoothing;
   // How the filter scores (before, after and between passes): dart feasibility's options.
   feasibility::FeasibilityOptions scoring;
 

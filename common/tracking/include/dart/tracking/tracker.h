@@ -21,14 +21,20 @@ class Tracker {
   virtual ~Tracker() = default;
   virtual std::string name() const = 0;
 
-  // Starts tracking `reference` from frame `start_frame`; the scene is already in its start
-  // state. The reference's frame rate equals the scene's control rate (the rollout checks).
+  // Starts tracking `reference` from frame `start_frame`. The scene holds the reference's start
+  // state (the rollout sets it again from StartReference() afterwards when that is not null).
+  // The reference's frame rate equals the scene's control rate (the rollout checks).
   virtual void Reset(const motion::Clip& reference, int start_frame, const sim::Scene& scene) = 0;
 
   // The command held during the control step that moves the robot from reference frame
   // `frame` - 1 towards `frame` (so its targets are those of `frame`), given the current state:
   // per joint q, dq, tau, kp, kd (the unitree LowCmd fields).
   virtual sim::PdCommand Act(const sim::Scene& scene, int frame) = 0;
+
+  // After Reset: the clip whose start frame the rollout starts the physics from, when the
+  // tracker corrected the reference (the wbc tracker's filtered clip: soles flat on the floor);
+  // null: the reference as given. Scoring always uses the reference as given.
+  virtual const motion::Clip* StartReference() const { return nullptr; }
 
   // What the tracker saw during the last rollout (e.g. contact-force residuals), for reports;
   // an empty object when it has nothing to say.

@@ -43,10 +43,13 @@ struct WbcTrackerOptions {
   // configs/ when relative) with the filter's options.
   bool filter = true;
   std::string filter_config = "filter/default.yaml";
+  // With the filter: the physics starts from the filtered reference's first frame (soles flat on
+  // the floor) rather than the reference's own.
+  bool start_filtered = true;
   filter::FilterOptions filter_options;  // read from filter_config
 
   // Keys: every WbcOptions key plus acceleration_window, stance_height, stance_speed,
-  // load_ramp, hand_loads, grip_force, grip_depth, filter, filter_config.
+  // load_ramp, hand_loads, grip_force, grip_depth, filter, filter_config, start_filtered.
   static WbcTrackerOptions FromConfig(const Config& section);
 };
 
@@ -70,6 +73,10 @@ class WbcTracker : public Tracker {
   std::string name() const override { return "wbc"; }
   void Reset(const motion::Clip& reference, int start_frame, const sim::Scene& scene) override;
   sim::PdCommand Act(const sim::Scene& scene, int frame) override;
+  // The filtered reference when filtering (the physics starts from its feasible first frame).
+  const motion::Clip* StartReference() const override {
+    return options_.filter && options_.start_filtered ? &tracked_ : nullptr;
+  }
   // Summary of the last rollout (means and maxima of the step log) and per-frame series.
   nlohmann::json Diagnostics() const override;
 
