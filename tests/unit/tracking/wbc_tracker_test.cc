@@ -17,6 +17,8 @@
 namespace dart::tracking {
 namespace {
 
+using testing::IkClip;
+using testing::Ramp;
 using testing::StandingClip;
 
 // The controller alone, on the reference as given.
@@ -135,15 +137,6 @@ TEST(WbcTracker, ActBeforeResetIsAnError) {
   EXPECT_THROW(wbc.Act(scene, 1), Error);
 }
 
-}  // namespace
-}  // namespace dart::tracking
-
-namespace dart::tracking {
-namespace {
-
-using testing::IkClip;
-using testing::Ramp;
-
 struct Errors {
   double max_pelvis = 0, max_joint = 0;
 };
@@ -158,6 +151,15 @@ Errors Compare(const motion::Clip& ref, const RolloutResult& r) {
   return e;
 }
 
+// The controller alone tracks a feasible clip to its end; its errors.
+Errors TrackAlone(const motion::Clip& clip) {
+  sim::Scene scene;
+  WbcTracker wbc(NoFilter());
+  const RolloutResult r = RunRollout(scene, wbc, clip);
+  EXPECT_TRUE(r.completed) << r.reason;
+  return Compare(clip, r);
+}
+
 // A 12 cm squat over 1.5 s and back: feasible, tracked closely with the real gains (PD
 // playback with the same gains falls while standing still).
 TEST(WbcTracker, TracksAFeasibleSquat) {
@@ -165,11 +167,7 @@ TEST(WbcTracker, TracksAFeasibleSquat) {
       200, [](double) { return Eigen::Vector2d::Zero(); },
       [](double s) { return 0.12 * (Ramp(s, 0.5, 2.0) - Ramp(s, 2.2, 3.7)); },
       [](double) { return 0.0; });
-  sim::Scene scene;
-  WbcTracker wbc(NoFilter());
-  const RolloutResult r = RunRollout(scene, wbc, squat);
-  EXPECT_TRUE(r.completed) << r.reason;
-  const Errors e = Compare(squat, r);
+  const Errors e = TrackAlone(squat);
   // Measured 3.9 mm and 0.027 rad (2026-12-13).
   EXPECT_LT(e.max_pelvis, 0.015);
   EXPECT_LT(e.max_joint, 0.06);
@@ -198,30 +196,14 @@ TEST(WbcTracker, BalancesOnOneFoot) {
   EXPECT_EQ(r.rollout.contacts(120, 4), 1.0);
 }
 
-}  // namespace
-}  // namespace dart::tracking
-
-namespace dart::tracking {
-namespace {
-
 // Stepping in place (ZMP preview control + IK): dynamically feasible, tracked without a fall.
 TEST(WbcTracker, TracksFeasibleSteppingInPlace) {
   const motion::Clip stepping = testing::SteppingClip(6);
-  sim::Scene scene;
-  WbcTracker wbc(NoFilter());
-  const RolloutResult r = RunRollout(scene, wbc, stepping);
-  EXPECT_TRUE(r.completed) << r.reason;
-  const Errors e = Compare(stepping, r);
+  const Errors e = TrackAlone(stepping);
   // Measured 9.8 mm and 0.038 rad (2026-12-13).
   EXPECT_LT(e.max_pelvis, 0.03);
   EXPECT_LT(e.max_joint, 0.1);
 }
-
-}  // namespace
-}  // namespace dart::tracking
-
-namespace dart::tracking {
-namespace {
 
 // The shared demo (pick-and-place, with the 0.32 x 0.30 x 0.30 m box): the filter puts the hands
 // on the box faces and the controller grips it where it actually is: the box leaves the floor.
@@ -255,21 +237,11 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   EXPECT_GT(report.fitness.fitness, 0.0);
 }
 
-}  // namespace
-}  // namespace dart::tracking
-
-namespace dart::tracking {
-namespace {
-
 // Walking forward 8 steps of 20 cm (ZMP preview + IK): feasible, tracked without a fall.
 TEST(WbcTracker, TracksAFeasibleForwardWalk) {
   const motion::Clip walk = testing::SteppingClip(8, 0.15, 0.45, 0.05, 0.2);
   ASSERT_GT(walk.root_pos(walk.frames() - 1, 0) - walk.root_pos(0, 0), 0.6);
-  sim::Scene scene;
-  WbcTracker wbc(NoFilter());
-  const RolloutResult r = RunRollout(scene, wbc, walk);
-  EXPECT_TRUE(r.completed) << r.reason;
-  const Errors e = Compare(walk, r);
+  const Errors e = TrackAlone(walk);
   // Measured 11.3 cm (drift along the walk) and 0.091 rad (2026-12-13).
   EXPECT_LT(e.max_pelvis, 0.2);
   EXPECT_LT(e.max_joint, 0.2);
