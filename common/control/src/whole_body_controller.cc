@@ -114,6 +114,8 @@ WholeBodyController::WholeBodyController(const mjModel* model, const robot::Join
   }
   pelvis_ = model->jnt_bodyid[root];
   torso_ = RequireId(model, mjOBJ_BODY, "torso_link");
+  left_sole_geom_ = RequireId(model, mjOBJ_GEOM, "left_foot_collision");
+  right_sole_geom_ = RequireId(model, mjOBJ_GEOM, "right_foot_collision");
   left_foot_ = RequireId(model, mjOBJ_BODY, "left_ankle_roll_link");
   right_foot_ = RequireId(model, mjOBJ_BODY, "right_ankle_roll_link");
   left_hand_ = RequireId(model, mjOBJ_BODY, "left_wrist_yaw_link");
@@ -127,8 +129,7 @@ WholeBodyController::WholeBodyController(const mjModel* model, const robot::Join
 }
 
 void WholeBodyController::SoleCorners(int body, std::array<Eigen::Vector3d, 4>& corners) const {
-  const int geom = body == left_foot_ ? mj_name2id(model_, mjOBJ_GEOM, "left_foot_collision")
-                                      : mj_name2id(model_, mjOBJ_GEOM, "right_foot_collision");
+  const int geom = body == left_foot_ ? left_sole_geom_ : right_sole_geom_;
   const Eigen::Vector3d c(model_->geom_pos[3 * geom], model_->geom_pos[3 * geom + 1],
                           model_->geom_pos[3 * geom + 2]);
   const Eigen::Vector3d h(model_->geom_size[3 * geom], model_->geom_size[3 * geom + 1],

@@ -171,6 +171,7 @@ class WholeBodyController {
   std::array<int, kRobotDofs> dofs_{};  // model dof index of robot dof i
   sim::JointVector kp_, kd_, effort_;
   int torso_ = -1;
+  int left_sole_geom_ = -1, right_sole_geom_ = -1;
   int pelvis_ = -1, left_foot_ = -1, right_foot_ = -1, left_hand_ = -1, right_hand_ = -1;
   int root_qpos_ = -1;
   std::array<int, sim::kNumJoints> joint_qpos_{};
