@@ -9,13 +9,13 @@
 #include "dart/core/error.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/resample.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::feasibility {
 namespace {
 
-const std::string kDemo =
-    std::string(DART_SHARED_DIR) + "/data/demos/omomo_sub3_largebox_003_g1.npz";
-const std::string kWalk = std::string(DART_SHARED_DIR) + "/data/demos/lafan1_g1_walk2_subject1.csv";
+const std::string kDemo = test_support::DemoNpz().string();
+const std::string kWalk = test_support::LafanWalkCsv().string();
 
 const robot::RobotModel& Robot() {
   static const robot::RobotModel robot = robot::RobotModel::Load();

@@ -2,8 +2,6 @@
 // and a check that a call throws one dart::Error holding given fragments.
 #pragma once
 
-#include "dart/test_support/expect_error.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,6 +14,8 @@
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/expect_error.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::fitness::testing {
 
@@ -28,8 +28,7 @@ inline const robot::RobotModel& Robot() {
 // The shared pick-and-place demo (325 frames at 50 fps, with the box), bodies by our FK.
 inline const motion::Clip& Demo() {
   static const motion::Clip clip = [] {
-    motion::Clip c = motion::ReadClip(std::filesystem::path(DART_SHARED_DIR) /
-                                      "data/demos/omomo_sub3_largebox_003_g1.npz");
+    motion::Clip c = motion::ReadClip(test_support::DemoNpz());
     motion::ComputeForwardKinematics(Robot().model(), c);
     return c;
   }();

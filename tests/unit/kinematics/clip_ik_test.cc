@@ -13,14 +13,14 @@
 #include "dart/core/error.h"
 #include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/shared_data.h"
 #include "ik_test_util.h"
 
 namespace dart::kinematics {
 namespace {
 
 TEST(ClipIkTest, PelvisShiftKeepsDemoFeet) {
-  const std::filesystem::path demo =
-      std::filesystem::path(DART_SHARED_DIR) / "data/demos/omomo_sub3_largebox_003_g1.npz";
+  const std::filesystem::path demo = test_support::DemoNpz();
   ASSERT_TRUE(std::filesystem::exists(demo)) << demo;
   const robot::RobotModel robot = robot::RobotModel::Load();
   const motion::Clip full = motion::ReadClip(demo);

@@ -2,8 +2,6 @@
 // check that a call fails with one dart::Error whose message holds given fragments.
 #pragma once
 
-#include "dart/test_support/expect_error.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,6 +11,8 @@
 #include <vector>
 
 #include "dart/core/error.h"
+#include "dart/test_support/expect_error.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::motion::testing {
 
@@ -26,12 +26,8 @@ inline std::filesystem::path TempDir() {
   return dir;
 }
 
-inline std::filesystem::path DemoNpz() {
-  return std::filesystem::path(DART_SHARED_DIR) / "data/demos/omomo_sub3_largebox_003_g1.npz";
-}
-inline std::filesystem::path LafanCsv() {
-  return std::filesystem::path(DART_SHARED_DIR) / "data/demos/lafan1_g1_walk2_subject1.csv";
-}
+using test_support::DemoNpz;
+inline std::filesystem::path LafanCsv() { return test_support::LafanWalkCsv(); }
 inline std::filesystem::path G1Xml() {
   return std::filesystem::path(DART_SOURCE_DIR) / "configs/robots/g1_29dof.xml";
 }

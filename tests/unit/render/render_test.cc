@@ -12,12 +12,12 @@
 #include "dart/motion/clip_io.h"
 #include "dart/render/gif_file.h"
 #include "dart/render/render_file.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::render {
 namespace {
 
-const std::filesystem::path kDemo =
-    std::filesystem::path(DART_SHARED_DIR) / "data/demos/omomo_sub3_largebox_003_g1.npz";
+const std::filesystem::path kDemo = test_support::DemoNpz();
 
 std::filesystem::path TempPath(const std::string& name) {
   const auto dir = std::filesystem::path(DART_BINARY_DIR) / "render_test";

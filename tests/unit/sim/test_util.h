@@ -6,12 +6,11 @@
 #include "dart/motion/clip_io.h"
 #include "dart/sim/pd_control.h"
 #include "dart/sim/scene.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::sim::testing {
 
-inline std::string DemoPath() {
-  return std::string(DART_SHARED_DIR) + "/data/demos/omomo_sub3_largebox_003_g1.npz";
-}
+inline std::string DemoPath() { return test_support::DemoNpz().string(); }
 
 inline std::string RobotFile() {
   return std::string(DART_SOURCE_DIR) + "/configs/robots/g1_29dof_robot.xml";

@@ -2,8 +2,6 @@
 // a call fails with one dart::Error holding given fragments.
 #pragma once
 
-#include "dart/test_support/expect_error.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -14,12 +12,12 @@
 
 #include "dart/core/error.h"
 #include "dart/motion/clip.h"
+#include "dart/test_support/expect_error.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::tasks::testing {
 
-inline std::filesystem::path DemoNpz() {
-  return std::filesystem::path(DART_SHARED_DIR) / "data/demos/omomo_sub3_largebox_003_g1.npz";
-}
+using test_support::DemoNpz;
 inline std::filesystem::path TaskYaml(const std::string& name) {
   return std::filesystem::path(DART_SOURCE_DIR) / "configs/tasks" / (name + ".yaml");
 }

@@ -4,12 +4,11 @@
 #include "dart/motion/clip.h"
 #include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/shared_data.h"
 
 namespace dart::tracking::testing {
 
-inline motion::Clip DemoClip() {
-  return motion::ReadClip(DART_SHARED_DIR "/data/demos/omomo_sub3_largebox_003_g1.npz");
-}
+inline motion::Clip DemoClip() { return motion::ReadClip(test_support::DemoNpz()); }
 
 // A reference that stands still in the model's default pose for `frames` frames at 50 fps.
 inline motion::Clip StandingClip(int frames) {

@@ -9,6 +9,7 @@
 #include "dart/core/paths.h"
 #include "dart/motion/resample.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/test_support/shared_data.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/rollout.h"
@@ -225,8 +226,7 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   motion::ImportOptions io;
   io.start_s = 0.0;
   io.end_s = 10.0;
-  const motion::Clip walk = motion::ImportClip(
-      std::string(DART_SHARED_DIR) + "/data/demos/lafan1_g1_walk2_subject1.csv", io);
+  const motion::Clip walk = motion::ImportClip(test_support::LafanWalkCsv(), io);
   const auto task = tasks::LoadTask("none");
   const fitness::FitnessFunction fit;
   WbcTracker wbc;
