@@ -3,8 +3,11 @@
 # 1/s^2 (kp) and 1/s (kd); lengths in m; forces in N.
 
 # Balance: capture-point law for the horizontal CoM (cp_kp <= 0: CoM PD with com_kp, com_kd).
-cp_kp: 3.0               # 1/s, capture-point error gain: ZMP = ZMP_ref + (1 + cp_kp/omega) (xi - xi_ref)
-support_margin: 0.01     # m, the desired ZMP stays this far inside the contact polygon
+cp_kp: 12.0              # 1/s, capture-point error gain: ZMP = ZMP_ref + (1 + cp_kp/omega) (xi - xi_ref)
+clamp_zmp: false         # true: clamp that ZMP into the contact polygon (shrunk by support_margin);
+                         # false: the QP's contact limits decide (the LIP ZMP of a whole-body
+                         # reference ignores angular momentum; clamping it made the CoM lag)
+support_margin: 0.01     # m, the desired ZMP stays this far inside the contact polygon (clamp_zmp)
 com_kp: 100.0            # horizontal CoM PD (only with cp_kp <= 0)
 com_kd: 20.0
 com_kp_z: 100.0          # vertical CoM PD

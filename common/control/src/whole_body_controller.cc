@@ -48,6 +48,7 @@ WbcOptions WbcOptions::FromConfig(const Config& section) {
   o.rot_kd = section.GetDouble("rot_kd", o.rot_kd, gain);
   o.cp_kp = section.GetDouble("cp_kp", o.cp_kp, Range::Between(-1, 100));
   o.support_margin = section.GetDouble("support_margin", o.support_margin, Range::Between(0, 0.1));
+  o.clamp_zmp = section.GetBool("clamp_zmp", o.clamp_zmp);
   o.max_linear_acc =
       section.GetDouble("max_linear_acc", o.max_linear_acc, Range::Between(0.1, 1e4));
   o.max_angular_acc =
@@ -297,8 +298,10 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
     const Eigen::Vector2d xi = out.com.head<2>() + out.com_vel.head<2>() / omega;
     const Eigen::Vector2d xi_ref = ref.com.head<2>() + ref.com_vel.head<2>() / omega;
     const Eigen::Vector2d p_want = p_ref + (1.0 + options_.cp_kp / omega) * (xi - xi_ref);
-    out.zmp_desired = balance::Project(support, p_want, options_.support_margin);
-    out.zmp_clamped = (out.zmp_desired - p_want).norm() > 1e-9;
+    out.zmp_desired =
+        options_.clamp_zmp ? balance::Project(support, p_want, options_.support_margin) : p_want;
+    if (!options_.clamp_zmp && !balance::Contains(support, p_want)) out.zmp_clamped = true;
+    if (options_.clamp_zmp) out.zmp_clamped = (out.zmp_desired - p_want).norm() > 1e-9;
     const Eigen::Vector2d a_com = omega * omega * (out.com.head<2>() - out.zmp_desired);
     a_lin.head<2>() += a_com - ref.com_acc.head<2>();
     a_com_des.head<2>() = a_com;

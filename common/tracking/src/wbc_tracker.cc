@@ -1,6 +1,7 @@
 #include "dart/tracking/wbc_tracker.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
@@ -305,7 +306,20 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   entry.residual_moment = out.contacts.ResidualMoment();
   entry.ff_saturation = out.ff_saturation;
   entry.ff_saturation_joint = out.ff_saturation_joint;
-  entry.com_error = (out.com - ref.com).norm();
+  const Eigen::Vector3d ref_com(ref.com.x() + out.anchor_offset.x(),
+                                ref.com.y() + out.anchor_offset.y(), ref.com.z());
+  entry.com_error = (out.com - ref_com).norm();
+  {
+    const mjData* d = scene.data();
+    const int pelvis = scene.ids().bodies.pelvis;
+    const double yaw = std::atan2(d->xmat[9 * pelvis + 3], d->xmat[9 * pelvis]);
+    const Eigen::Rotation2Dd heading(-yaw);
+    entry.com_error_heading = heading * (out.com - ref_com).head<2>();
+    const double omega = std::sqrt(9.81 / std::max(0.2, out.com.z()));
+    entry.cp_error_heading =
+        heading * ((out.com - ref_com).head<2>() + (out.com_vel - ref.com_vel).head<2>() / omega);
+  }
+  entry.zmp_clamped = out.zmp_clamped;
   entry.left_contact = out.left_contact;
   entry.right_contact = out.right_contact;
   entry.hand_load = hand_load;
@@ -322,8 +336,8 @@ nlohmann::json WbcTracker::Diagnostics() const {
   if (log_.empty()) return nlohmann::json::object();
   double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0;
   int no_contact = 0, loaded = 0, sat_joint = -1, saturated_steps = 0;
-  std::vector<double> com_err, res_f, res_m;
-  std::vector<int> feet, stance;
+  std::vector<double> com_err, res_f, res_m, com_fwd, com_left, cp_fwd, cp_left;
+  std::vector<int> feet, stance, clamped;
   for (const WbcStepLog& e : log_) {
     sum_f += e.residual_force;
     sum_m += e.residual_moment;
@@ -338,6 +352,11 @@ nlohmann::json WbcTracker::Diagnostics() const {
     no_contact += e.contact_points == 0 ? 1 : 0;
     loaded += e.hand_load ? 1 : 0;
     com_err.push_back(e.com_error);
+    com_fwd.push_back(e.com_error_heading.x());
+    com_left.push_back(e.com_error_heading.y());
+    cp_fwd.push_back(e.cp_error_heading.x());
+    cp_left.push_back(e.cp_error_heading.y());
+    clamped.push_back(e.zmp_clamped ? 1 : 0);
     res_f.push_back(e.residual_force);
     res_m.push_back(e.residual_moment);
     feet.push_back((e.left_contact ? 1 : 0) + (e.right_contact ? 2 : 0));
@@ -363,7 +382,12 @@ nlohmann::json WbcTracker::Diagnostics() const {
                    {"residual_force_n", res_f},
                    {"residual_moment_nm", res_m},
                    {"contact_feet", feet},
-                   {"reference_stance", stance}};
+                   {"reference_stance", stance},
+                   {"com_error_forward_m", com_fwd},
+                   {"com_error_left_m", com_left},
+                   {"capture_point_error_forward_m", cp_fwd},
+                   {"capture_point_error_left_m", cp_left},
+                   {"zmp_clamped", clamped}};
   return j;
 }
 

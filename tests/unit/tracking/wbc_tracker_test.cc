@@ -102,6 +102,7 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(a.swing_rot_kd, b.swing_rot_kd);
   EXPECT_EQ(a.step_gain, b.step_gain);
   EXPECT_EQ(a.max_step_adjust, b.max_step_adjust);
+  EXPECT_EQ(a.clamp_zmp, b.clamp_zmp);
   EXPECT_EQ(a.joint_kp, b.joint_kp);
   EXPECT_EQ(a.joint_kd, b.joint_kd);
   EXPECT_EQ(a.kp_scale, b.kp_scale);
@@ -207,17 +208,23 @@ TEST(WbcTracker, TracksFeasibleSteppingInPlace) {
 }
 
 // The shared demo (pick-and-place, with the 0.32 x 0.30 x 0.30 m box): the filter puts the hands
-// on the box faces and the controller grips it where it actually is: the box leaves the floor.
-// Started from the demo's own first frame (start_filtered: false): from the filtered one the
-// knee meets the box and the robot falls before the lift (docs/control.md).
-TEST(WbcTracker, LiftsTheDemoBox) {
+// on the box faces, the controller grips the box where it actually is, lifts it, carries it and
+// sets it down, tracked to the end without a fall. Started from the demo's own first frame
+// (start_filtered: false): from the filtered one the robot falls at 2.1 s (docs/control.md).
+TEST(WbcTracker, TracksTheDemoToTheEndCarryingTheBox) {
   const motion::Clip demo = testing::DemoClip();
   const auto task = tasks::LoadTask("pick_place");
   const fitness::FitnessFunction fit;
   WbcTracker wbc(WbcTrackerOptions::FromConfig(Config::Parse("start_filtered: false\n", "<test>")));
   const EvalReport report = EvaluateReference(*task, wbc, demo, fit);
-  EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 10);
-  EXPECT_GT(report.errors.box_max_lift, 0.2);  // measured 0.53 m (2026-12-13)
+  EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
+  EXPECT_FALSE(report.rollout.fell);
+  // Held for most of the demo and lifted; measured (2026-12-13): 0.545 m lift, box 0.28 m from
+  // the demo's on average, set down 0.43 m from where the demo sets it.
+  EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 100);
+  EXPECT_GT(report.errors.box_max_lift, 0.3);
+  EXPECT_LT(report.errors.box_mean, 0.4);
+  EXPECT_LT(report.errors.box_final_error, 0.6);
 }
 
 // The bar: the first 10 s of the LAFAN1 walk in ../shared, filtered and tracked to the end
@@ -237,14 +244,33 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   EXPECT_GT(report.fitness.fitness, 0.0);
 }
 
+// Other walks of the same kind: later 10 s windows of the same LAFAN1 walk (faster, longer steps,
+// turns on a pivoting stance foot) are tracked to the end as well. Of the 13 windows 0-130 s, 8
+// complete; the two with flight phases (110-130 s, a jog) and three others fall (docs/control.md).
+TEST(WbcTracker, TracksLaterWindowsOfTheLafanWalk) {
+  const auto task = tasks::LoadTask("none");
+  const fitness::FitnessFunction fit;
+  for (const double start : {10.0, 20.0, 60.0}) {
+    motion::ImportOptions io;
+    io.start_s = start;
+    io.end_s = start + 10.0;
+    const motion::Clip walk = motion::ImportClip(test_support::LafanWalkCsv(), io);
+    WbcTracker wbc;
+    const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
+    EXPECT_TRUE(report.rollout.completed) << start << " s: " << report.rollout.reason;
+    EXPECT_LT(report.errors.pelvis_mean, 0.1) << start << " s";
+  }
+}
+
 // Walking forward 8 steps of 20 cm (ZMP preview + IK): feasible, tracked without a fall.
 TEST(WbcTracker, TracksAFeasibleForwardWalk) {
   const motion::Clip walk = testing::SteppingClip(8, 0.15, 0.45, 0.05, 0.2);
   ASSERT_GT(walk.root_pos(walk.frames() - 1, 0) - walk.root_pos(0, 0), 0.6);
   const Errors e = TrackAlone(walk);
-  // Measured 11.3 cm (drift along the walk) and 0.091 rad (2026-12-13).
+  // Measured 9.3 cm (drift along the walk) and 0.30 rad (the stepping strategy moves the swing
+  // feet by the capture-point error; 2026-12-13).
   EXPECT_LT(e.max_pelvis, 0.2);
-  EXPECT_LT(e.max_joint, 0.2);
+  EXPECT_LT(e.max_joint, 0.4);
 }
 
 }  // namespace

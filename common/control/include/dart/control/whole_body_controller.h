@@ -41,11 +41,16 @@ struct WbcOptions {
   double com_kp_z = 100.0, com_kd_z = 20.0;
   double rot_kp = 200.0, rot_kd = 28.0;
   // Capture-point balance (horizontal): the desired ZMP is the reference's cart-table ZMP plus
-  // (1 + cp_kp / omega) times the capture-point error, clamped into the support polygon of the
-  // contact points shrunk by support_margin; the CoM acceleration follows from the linear
-  // inverted pendulum. cp_kp <= 0 selects the plain CoM PD (com_kp, com_kd) instead.
-  double cp_kp = 3.0;            // 1/s
+  // (1 + cp_kp / omega) times the capture-point error (with clamp_zmp, clamped into the support
+  // polygon of the contact points shrunk by support_margin); the CoM acceleration follows from
+  // the linear inverted pendulum. cp_kp <= 0 selects the plain CoM PD (com_kp, com_kd) instead.
+  // The default was chosen by a sweep over 13 LAFAN1 windows and the demo (docs/control.md).
+  double cp_kp = 12.0;           // 1/s
   double support_margin = 0.01;  // m
+  // false: the capture-point law's ZMP is not clamped (the QP's contact limits decide what is
+  // feasible, angular momentum included); the LIP ZMP of a whole-body reference can lie outside
+  // the soles where the multibody ZMP does not.
+  bool clamp_zmp = false;
   // The desired base accelerations (reference + feedback) are clipped to these norms: spikes of a
   // reference (stance switches, IK jumps) must not turn into torques far beyond the limits.
   double max_linear_acc = 10.0;   // m/s^2

@@ -61,7 +61,12 @@ struct WbcStepLog {
   double residual_moment = 0.0;  // N m
   double ff_saturation = 0.0;
   int ff_saturation_joint = -1;
-  double com_error = 0.0;                            // m, measured vs reference CoM
+  double com_error = 0.0;  // m, measured vs reference CoM
+  // The horizontal CoM error (measured - reference, after the feet anchoring) in the heading
+  // frame of the pelvis: forward, left (m); the capture-point error likewise.
+  Eigen::Vector2d com_error_heading = Eigen::Vector2d::Zero();
+  Eigen::Vector2d cp_error_heading = Eigen::Vector2d::Zero();
+  bool zmp_clamped = false;  // the balance law wanted a ZMP outside the support
   bool left_contact = false, right_contact = false;  // soles used as contacts
   bool hand_load = false;                            // box load applied on the hands
 };
