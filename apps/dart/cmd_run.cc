@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "commands.h"
@@ -49,6 +50,7 @@ namespace {
 struct SeedSpec {
   std::string name, file, task;
   motion::ImportOptions import;
+  std::optional<Config> tracker_options;  // overrides of the tracker's options for this seed
 };
 
 struct RunSpec {
@@ -78,6 +80,9 @@ RunSpec ReadSpec(const Config& cfg) {
   const Config robot = cfg.Section("robot");
   spec.model = robot.GetString("model");
   spec.check_urdf = robot.GetString("check_urdf", "");
+  const Config eval = cfg.Section("eval", /*optional=*/true);
+  spec.tracker = eval.GetEnum("tracker", tracking::TrackerNames(), "wbc");
+  spec.fitness_config = eval.GetString("fitness", "fitness/default.yaml");
   for (const Config& s : cfg.Sections("seeds")) {
     SeedSpec seed;
     seed.name = s.GetString("name");
@@ -88,11 +93,12 @@ RunSpec ReadSpec(const Config& cfg) {
     if (s.Has("start_s")) seed.import.start_s = s.GetDouble("start_s", Range::AtLeast(0));
     if (s.Has("end_s")) seed.import.end_s = s.GetDouble("end_s", Range::AtLeast(0));
     s.Declare({"fps_in", "start_s", "end_s"});
+    if (s.Has("tracker_options")) {
+      seed.tracker_options = s.Section("tracker_options");
+      tracking::MakeTracker(spec.tracker, *seed.tracker_options);  // bad keys fail now
+    }
     spec.seeds.push_back(seed);
   }
-  const Config eval = cfg.Section("eval", /*optional=*/true);
-  spec.tracker = eval.GetEnum("tracker", tracking::TrackerNames(), "wbc");
-  spec.fitness_config = eval.GetString("fitness", "fitness/default.yaml");
   const Config dds = cfg.Section("dds");
   spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
   if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
@@ -186,7 +192,9 @@ json EvaluateSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs
   for (const SeedSpec& seed : spec.seeds) {
     const motion::Clip reference = motion::ReadClip(run_dir / "seeds" / (seed.name + ".npz"));
     const auto task = tasks::LoadTask(seed.task);
-    const auto tracker = tracking::MakeTracker(spec.tracker);
+    const auto tracker = seed.tracker_options
+                             ? tracking::MakeTracker(spec.tracker, *seed.tracker_options)
+                             : tracking::MakeTracker(spec.tracker);
     tracking::EvalOptions options;
     options.progress = true;
     const tracking::EvalReport report =

@@ -13,6 +13,9 @@ seeds:
   - name: pick_place_omomo
     file: data/demos/omomo_sub3_largebox_003_g1.npz   # under shared/ (or an absolute path)
     task: pick_place
+    # Optional overrides of the tracker's options (configs/trackers/<tracker>.yaml keys) for
+    # this seed: the demo is tracked to the end from its own first frame (docs/control.md).
+    tracker_options: {start_filtered: false}
   - name: walk_lafan1
     file: data/demos/lafan1_g1_walk2_subject1.csv
     task: none

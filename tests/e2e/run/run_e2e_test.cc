@@ -49,7 +49,9 @@ TEST(DartRun, DefaultPipelineWritesEveryStage) {
     EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
     const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
     EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
-    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 0.0);
+    // Both seeds (the demo with the box, 10 s of the LAFAN1 walk) are tracked to the end.
+    EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
+    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
   }
   // The embedded services exchanged jobs and the monitor saw both and their topics.
   EXPECT_EQ(metrics["dds"]["services"].get<int>(), 2);
