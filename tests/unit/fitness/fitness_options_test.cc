@@ -8,6 +8,7 @@
 
 #include "dart/core/config.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/temp_dir.h"
 #include "fitness_test_util.h"
 
 namespace dart::fitness {
@@ -81,9 +82,7 @@ TEST(FitnessOptionsTest, WorksAsASectionOfALargerFile) {
 }
 
 TEST(FitnessOptionsTest, BadValuesAreErrors) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dart_fitness_options_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = test_support::MakeTempDir("fitness_options");
   const auto write = [&](const std::string& text) {
     const auto path = dir / "f.yaml";
     std::ofstream(path) << text;

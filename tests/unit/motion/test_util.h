@@ -13,17 +13,15 @@
 #include "dart/core/error.h"
 #include "dart/test_support/expect_error.h"
 #include "dart/test_support/shared_data.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace dart::motion::testing {
 
+// A folder of the running test, removed when the test program exits (kept if a test failed).
 inline std::filesystem::path TempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("dart_motion_" + std::to_string(getpid()) + "_" +
-                                                info->test_suite_name() + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return test_support::MakeTempDir(std::string("motion_") + info->test_suite_name() + "_" +
+                                   info->name());
 }
 
 using test_support::DemoNpz;

@@ -13,6 +13,7 @@
 
 #include "dart/core/error.h"
 #include "dart/robot/joint_table.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace dart::robot {
 namespace {
@@ -271,9 +272,7 @@ TEST(RobotModelLoad, MissingFileNamesTheFile) {
 }
 
 TEST(RobotModelLoad, BrokenXmlQuotesMuJoCoAndTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dart_robot_test_broken_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = test_support::MakeTempDir("robot_test_broken");
   const auto file = dir / "broken.xml";
   std::ofstream(file) << "<mujoco><worldbody><body name=\"a\"><geom type=\"sphere\" size=\"x\"/>"
                          "</body></worldbody></mujoco>\n";
@@ -288,9 +287,7 @@ TEST(RobotModelLoad, BrokenXmlQuotesMuJoCoAndTheFile) {
 }
 
 TEST(RobotModelLoad, ModelWithoutTheG1ActuatorsIsRejected) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("dart_robot_test_small_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = test_support::MakeTempDir("robot_test_small");
   const auto file = dir / "small.xml";
   std::ofstream(file) << "<mujoco><worldbody><body name=\"a\"><freejoint/>"
                          "<geom type=\"sphere\" size=\"0.1\"/></body></worldbody></mujoco>\n";

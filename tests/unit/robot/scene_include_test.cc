@@ -9,6 +9,7 @@
 #include <string>
 
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace dart::robot {
 namespace {
@@ -18,9 +19,7 @@ namespace fs = std::filesystem;
 // Writes a scene next to nothing of ours; MuJoCo 2.2 resolves <include> relative to the scene's
 // folder (an absolute path is appended to it), so the include is a relative path.
 std::string WriteScene(const std::string& name, const std::string& keyframe) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("dart_robot_scene_test_" + name + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test_support::MakeTempDir("robot_scene_test_" + name);
   const fs::path robot = fs::path(DART_SOURCE_DIR) / "configs/robots/g1_29dof_robot.xml";
   const std::string include = fs::relative(robot, dir).string();
   const fs::path file = dir / name;

@@ -16,6 +16,7 @@
 
 #include "dart/core/error.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace dart::robot {
 namespace {
@@ -49,9 +50,7 @@ std::string PerturbedModel(const std::string& tag, const std::string& from, cons
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) text.replace(at, from.size(), to);
   // One folder per test and process: ctest may run the tests of this file in parallel.
-  const fs::path dir =
-      fs::temp_directory_path() / ("dart_robot_urdf_test_" + tag + "_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test_support::MakeTempDir("robot_urdf_test_" + tag);
   std::ofstream(dir / "g1_29dof_robot.xml") << text;
   std::ofstream(dir / "g1_29dof.xml") << ReadFile(robots / "g1_29dof.xml");
   return (dir / "g1_29dof.xml").string();
