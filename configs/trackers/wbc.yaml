@@ -55,7 +55,7 @@ dynamics_weight: 1.0e4   # per N^2: the base's equation of motion (large: all bu
 min_normal: 0.0          # N, least normal force per corner
 weight_xy: 1.0           # weights of the base acceleration error: horizontal,
 weight_z: 1.0            # vertical,
-weight_angular: 1.0      # angular,
+weight_angular: 20.0     # angular (the pelvis orientation gives way last),
 weight_joint: 0.01       # and of the joint accelerations (the base matters more for balance)
 
 # Reference preparation.

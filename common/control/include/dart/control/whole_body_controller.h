@@ -33,8 +33,17 @@ namespace dart::control {
 inline constexpr int kRobotDofs = 6 + robot::kNumJoints;  // free joint + 29 joints
 using RobotVector = Eigen::Matrix<double, kRobotDofs, 1>;
 
+// The QP options of the controller: the solver's, with the base's angular acceleration weighted
+// 20x its linear one (the pelvis orientation gives way last when the contacts cannot supply
+// everything; chosen by the sweep in docs/control.md).
+inline ContactSolverOptions WbcContactDefaults() {
+  ContactSolverOptions c;
+  c.weights << 1, 1, 1, 20, 20, 20;
+  return c;
+}
+
 struct WbcOptions {
-  ContactSolverOptions contact;
+  ContactSolverOptions contact = WbcContactDefaults();
   // Balance feedback (1/s^2, 1/s): CoM PD into the base's linear acceleration, pelvis
   // orientation PD into its angular acceleration.
   double com_kp = 100.0, com_kd = 20.0;
