@@ -8,3 +8,6 @@ target_link_libraries(rollout_bench PRIVATE dart::tracking dart::filter benchmar
 
 add_executable(feasibility_bench feasibility_bench.cc)
 target_link_libraries(feasibility_bench PRIVATE dart::feasibility benchmark::benchmark dart_warnings)
+
+add_executable(generator_bench generator_bench.cc)
+target_link_libraries(generator_bench PRIVATE dart::generator dart::robot benchmark::benchmark dart_warnings)

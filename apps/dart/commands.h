@@ -7,16 +7,18 @@
 
 namespace dart::cli {
 
-void AddRobotCommands(CLI::App& app);    // dart robot check|info
-void AddMotionCommands(CLI::App& app);   // dart import, dart inspect
-void AddMonitorCommand(CLI::App& app);   // dart monitor
-void AddServeCommand(CLI::App& app);     // dart serve <service>
-void AddRunCommand(CLI::App& app);       // dart run
-void AddEvalCommand(CLI::App& app);      // dart eval
-void AddConfigCommands(CLI::App& app);   // dart config check
-void AddRenderCommand(CLI::App& app);    // dart render
-void AddTaskCommands(CLI::App& app);     // dart tasks list|show
+void AddRobotCommands(CLI::App& app);       // dart robot check|info
+void AddMotionCommands(CLI::App& app);      // dart import, dart inspect
+void AddMonitorCommand(CLI::App& app);      // dart monitor
+void AddServeCommand(CLI::App& app);        // dart serve <service>
+void AddRunCommand(CLI::App& app);          // dart run
+void AddEvalCommand(CLI::App& app);         // dart eval
+void AddConfigCommands(CLI::App& app);      // dart config check
+void AddRenderCommand(CLI::App& app);       // dart render
+void AddTaskCommands(CLI::App& app);        // dart tasks list|show
 void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
 void AddFilterCommand(CLI::App& app);       // dart filter
+void AddSeedsCommands(CLI::App& app);       // dart seeds make|check
+void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart generate
 
 }  // namespace dart::cli

@@ -11,9 +11,10 @@
 #include "dart/core/version.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dart: teach a Unitree G1 loco-manipulation skills from a few demonstrations "
-               "(Humanoid-DART) with services over Fast DDS.",
-               "dart"};
+  CLI::App app{
+      "dart: teach a Unitree G1 loco-manipulation skills from a few demonstrations "
+      "(Humanoid-DART) with services over Fast DDS.",
+      "dart"};
   app.require_subcommand(1);
   app.set_version_flag("--version", dart::BuildDescription());
   std::string log_level = "info";
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   dart::cli::AddConfigCommands(app);
   dart::cli::AddFeasibilityCommand(app);
   dart::cli::AddFilterCommand(app);
+  dart::cli::AddSeedsCommands(app);
+  dart::cli::AddGeneratorCommands(app);
   dart::cli::AddRenderCommand(app);
   dart::cli::AddTaskCommands(app);
   dart::cli::AddMonitorCommand(app);

@@ -1,0 +1,358 @@
+// dart generator train --clips DIR --task T -o gen.pt: trains the goal-conditioned motion
+// generator on clips (each labelled with the goal it achieves), with a progress bar and the loss
+// curve as PNG. dart generate --ckpt gen.pt --task T --goal x,y [--n N] -o DIR: samples clips
+// for a goal (npz, for dart render and dart eval). dart generator ablate: the paper's Table II
+// protocol; dart generator attention: the cross-attention heatmap. docs/generator.md.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "commands.h"
+#include "dart/core/config.h"
+#include "dart/core/error.h"
+#include "dart/core/paths.h"
+#include "dart/core/progress.h"
+#include "dart/generator/ablation.h"
+#include "dart/generator/generator.h"
+#include "dart/motion/clip_io.h"
+#include "dart/motion/forward_kinematics.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+
+namespace dart::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every .npz / .csv clip in `path` (sorted), or the file itself.
+std::vector<fs::path> ClipFiles(const fs::path& path) {
+  if (!fs::exists(path)) Fail("--clips {}: no such file or folder", path.string());
+  std::vector<fs::path> files;
+  if (fs::is_directory(path)) {
+    for (const auto& e : fs::directory_iterator(path)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".npz" || ext == ".csv")) files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(path);
+  }
+  if (files.empty()) Fail("--clips {}: no .npz or .csv clips in it", path.string());
+  return files;
+}
+
+Eigen::VectorXd ParseGoal(const std::string& text, const tasks::Task& task) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      Fail("--goal '{}': '{}' is not a number (expected {} comma-separated values)", text, item,
+           task.dims());
+    }
+  }
+  if (static_cast<int>(values.size()) != task.dims()) {
+    std::string axes;
+    for (const auto& a : task.spec().axes) axes += (axes.empty() ? "" : ",") + a.name;
+    Fail("--goal '{}': task {} has {} goal values ({}), got {}", text, task.name(), task.dims(),
+         axes, values.size());
+  }
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+std::string Vec(const Eigen::VectorXd& v) {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.3f}", i ? ", " : "", v(i));
+  return "(" + s + ")";
+}
+
+// Options from --config (or the default YAML) and --set overrides.
+generator::GeneratorOptions ReadOptions(const std::string& config,
+                                        const std::vector<std::string>& overrides) {
+  Config cfg =
+      Config::Load(config.empty() ? ConfigPath("generator/default.yaml").string() : config);
+  for (const auto& o : overrides) cfg.ApplyOverride(o);
+  return generator::GeneratorOptions::FromConfig(cfg);
+}
+
+std::vector<motion::Clip> ReadClips(const std::string& path) {
+  std::vector<motion::Clip> clips;
+  for (const fs::path& f : ClipFiles(path)) clips.push_back(motion::ReadClip(f));
+  return clips;
+}
+
+void AddTrain(CLI::App& group) {
+  struct Args {
+    std::string clips, task, output, config, loss_png, model, resume;
+    std::vector<std::string> overrides;
+    int steps = -1;
+    bool no_progress = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = group.add_subcommand("train", "Train the motion generator on clips of one task");
+  cmd->add_option("--clips", a->clips, "Folder of .npz/.csv clips (or one clip)")->required();
+  cmd->add_option("--task", a->task, "Task: push, kick, handoff, pick_place or none")->required();
+  cmd->add_option("-o,--output", a->output, "Checkpoint to write (e.g. gen.pt)")->required();
+  cmd->add_option("--config", a->config, "Generator YAML (default configs/generator/default.yaml)");
+  cmd->add_option("--set", a->overrides, "Override a key, e.g. --set train.steps=500")->take_all();
+  cmd->add_option("--steps", a->steps, "Training steps (overrides train.steps)");
+  cmd->add_option("--resume", a->resume, "Continue training this checkpoint (its options)");
+  cmd->add_option("--loss-png", a->loss_png, "Loss curve PNG (default: beside -o, .loss.png)");
+  cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
+  cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
+  cmd->callback([a] {
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    const std::vector<motion::Clip> clips = ReadClips(a->clips);
+    std::unique_ptr<generator::Generator> gen;
+    if (!a->resume.empty()) {
+      gen = std::make_unique<generator::Generator>(generator::Generator::Load(a->resume));
+      if (gen->task_name() != task->name()) {
+        Fail("--resume {} was trained for task {}, not {}", a->resume, gen->task_name(),
+             task->name());
+      }
+      if (a->steps >= 0) gen->SetTrainSteps(a->steps);
+    } else {
+      generator::GeneratorOptions options = ReadOptions(a->config, a->overrides);
+      if (a->steps >= 0) options.train.steps = a->steps;
+      const robot::RobotModel model =
+          a->model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->model);
+      gen = std::make_unique<generator::Generator>(
+          options, motion::FrameFeatures::FromJointTable(model.joints(), task->has_box()), *task);
+    }
+    for (size_t i = 0; i < clips.size(); ++i) {
+      fmt::print("clip {}: {} frames, goal {}\n", i, clips[i].frames(),
+                 Vec(task->AchievedGoal(clips[i])));
+    }
+    const int steps = gen->options().train.steps;
+    fmt::print("training {} ({}, {} parameters, {}) on {} clip{} for {} steps\n", task->name(),
+               gen->options().model.architecture == generator::Architecture::kDual ? "dual-branch"
+                                                                                   : "flat",
+               gen->parameter_count(), gen->device(), clips.size(), clips.size() == 1 ? "" : "s",
+               steps);
+    Progress progress("train", steps, !a->no_progress);
+    const generator::TrainReport report =
+        gen->Train(clips, *task, [&](int, double) { progress.Tick(); });
+    progress.Done();
+    gen->Save(a->output);
+    fs::path png = a->loss_png;
+    if (png.empty()) png = fs::path(a->output).replace_extension(".loss.png");
+    generator::WriteLossCurvePng(report, png, fmt::format("generator loss, task {}", task->name()));
+    fmt::print("{} windows, loss {:.4g} -> {:.4g}, {:.1f} s ({:.0f} tokens/s)\n", report.windows,
+               report.first_loss, report.last_loss, report.seconds,
+               report.seconds > 0 ? static_cast<double>(report.tokens) / report.seconds : 0.0);
+    fmt::print("wrote {} and {}\n", a->output, png.string());
+  });
+}
+
+void AddAttention(CLI::App& group) {
+  struct Args {
+    std::string ckpt, clips, output;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = group.add_subcommand(
+      "attention", "Local-to-global cross-attention heatmap (PNG) of a dual-branch generator");
+  cmd->add_option("--ckpt", a->ckpt, "Generator checkpoint")->required();
+  cmd->add_option("--clips", a->clips, "Clips whose windows are averaged over")->required();
+  cmd->add_option("-o,--output", a->output, "Heatmap PNG")->required();
+  cmd->callback([a] {
+    const generator::Generator gen = generator::Generator::Load(a->ckpt);
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(gen.task_name());
+    Eigen::MatrixXd sum;
+    int windows = 0;
+    for (const motion::Clip& clip : ReadClips(a->clips)) {
+      const Eigen::VectorXd goal = task->AchievedGoal(clip);
+      for (const motion::Window& w :
+           motion::SegmentClip(clip, gen.codec(), gen.options().TrainWindows())) {
+        const Eigen::MatrixXd att = gen.GroupCrossAttention(
+            w.features, generator::WindowCondition(*task, goal, clip, w.anchor_frame));
+        sum = windows == 0 ? att : Eigen::MatrixXd(sum + att);
+        ++windows;
+      }
+    }
+    const Eigen::MatrixXd mean = sum / windows;
+    const generator::TokenLayout tokens(gen.codec().layout(), 1);
+    std::vector<std::string> rows, cols;
+    for (int g : tokens.local_groups) rows.emplace_back(gen.codec().layout().groups()[g].name);
+    for (int g : tokens.global_groups) cols.emplace_back(gen.codec().layout().groups()[g].name);
+    generator::WriteAttentionPng(mean, rows, cols, a->output,
+                                 fmt::format("cross-attention, {} windows, unmask_prob {}", windows,
+                                             gen.options().diffusion.unmask_prob));
+    for (int r = 0; r < mean.rows(); ++r) {
+      std::string line = fmt::format("{:<12}", rows[r]);
+      for (int c = 0; c < mean.cols(); ++c) line += fmt::format(" {}={:.3f}", cols[c], mean(r, c));
+      fmt::print("{}\n", line);
+    }
+    fmt::print("wrote {}\n", a->output);
+  });
+}
+
+void AddAblate(CLI::App& group) {
+  struct Args {
+    std::string clips, task, output, config, model;
+    std::vector<std::string> overrides;
+    int steps = -1, goals = 20;
+    uint64_t seed = 1;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = group.add_subcommand(
+      "ablate", "Table II: train dual, dual without unmasking and flat; score them on novel goals");
+  cmd->add_option("--clips", a->clips, "Training clips (the paper: the 4 base motions)")
+      ->required();
+  cmd->add_option("--task", a->task, "Task (with a box)")->required();
+  cmd->add_option("-o,--output", a->output, "Folder: checkpoints, clips, ablation.md")->required();
+  cmd->add_option("--config", a->config, "Generator YAML (default configs/generator/default.yaml)");
+  cmd->add_option("--set", a->overrides, "Override a key, e.g. --set train.steps=500")->take_all();
+  cmd->add_option("--steps", a->steps, "Training steps of each variant");
+  cmd->add_option("--goals", a->goals, "Novel goals (drawn from the task's seed range)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of the goals and samples")->capture_default_str();
+  cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
+  cmd->callback([a] {
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    if (!task->has_box()) Fail("--task {}: the ablation metrics need a box task", task->name());
+    const std::vector<motion::Clip> clips = ReadClips(a->clips);
+    const robot::RobotModel robot =
+        a->model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->model);
+    generator::GeneratorOptions base = ReadOptions(a->config, a->overrides);
+    if (a->steps >= 0) base.train.steps = a->steps;
+    std::mt19937_64 rng(a->seed);
+    std::vector<Eigen::VectorXd> goals;
+    for (int i = 0; i < a->goals; ++i) goals.push_back(task->SampleSeedGoal(rng));
+    fs::create_directories(a->output);
+    struct Variant {
+      std::string name;
+      generator::GeneratorOptions options;
+    };
+    std::vector<Variant> variants = {{"dual", base}, {"dual_no_unmask", base}, {"flat", base}};
+    variants[0].options.model.architecture = generator::Architecture::kDual;
+    variants[1].options.model.architecture = generator::Architecture::kDual;
+    variants[1].options.diffusion.unmask_prob = 0.0;
+    variants[2].options.model.architecture = generator::Architecture::kFlat;
+    std::string table =
+        "| Variant | G.Err (m) | Succ. | Strt. | Path (m) | H-o (m) | final loss |\n"
+        "|---|---|---|---|---|---|---|\n";
+    for (const Variant& v : variants) {
+      generator::Generator gen(v.options,
+                               motion::FrameFeatures::FromJointTable(robot.joints(), true), *task);
+      Progress progress("train " + v.name, v.options.train.steps);
+      const generator::TrainReport report =
+          gen.Train(clips, *task, [&](int, double) { progress.Tick(); });
+      progress.Done();
+      gen.Save(fs::path(a->output) / (v.name + ".pt"));
+      std::vector<generator::ClipMetrics> metrics;
+      const fs::path dir = fs::path(a->output) / v.name;
+      fs::create_directories(dir);
+      for (size_t i = 0; i < goals.size(); ++i) {
+        const motion::Clip& start = gen.start_frames()[i % gen.start_frames().size()];
+        motion::Clip clip = gen.Generate(*task, goals[i], start, a->seed + i);
+        motion::ComputeForwardKinematics(robot.model(), clip);
+        motion::WriteClipNpz(clip, dir / fmt::format("goal_{:02d}.npz", i));
+        metrics.push_back(generator::ScoreGeneratedClip(*task, goals[i], clip));
+      }
+      const generator::MetricsSummary s = generator::Summarise(metrics);
+      const std::string row = fmt::format(
+          "| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.4g} |\n", v.name, s.goal_error,
+          s.success, s.straightness, s.path_length, s.hand_object, report.last_loss);
+      fmt::print("{}", row);
+      table += row;
+    }
+    std::string md = fmt::format(
+        "# Generator ablation (paper Table II protocol)\n\ntask {}, {} training clip(s), {} "
+        "novel goals from the seed range (seed {}), {} training steps per variant; metrics on "
+        "the kinematic clips, success within 0.2 m.\n\n",
+        task->name(), clips.size(), goals.size(), a->seed, base.train.steps);
+    md += table;
+    const fs::path md_path = fs::path(a->output) / "ablation.md";
+    std::FILE* f = std::fopen(md_path.c_str(), "w");
+    if (f == nullptr) Fail("cannot write {}", md_path.string());
+    std::fputs(md.c_str(), f);
+    std::fclose(f);
+    fmt::print("wrote {}\n", md_path.string());
+  });
+}
+
+void AddGenerate(CLI::App& app) {
+  struct Args {
+    std::string ckpt, task, goal, output, start, model;
+    int n = 1;
+    uint64_t seed = 0;
+    double guidance = -1;
+    int max_frames = 0;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("generate", "Sample clips for a goal from a trained generator");
+  cmd->add_option("--ckpt", a->ckpt, "Generator checkpoint (dart generator train)")->required();
+  cmd->add_option("--task", a->task, "Task the generator was trained for")->required();
+  cmd->add_option("--goal", a->goal, "Goal values, comma-separated (e.g. 1.0,-0.5)")->required();
+  cmd->add_option("-o,--output", a->output, "Folder for the clips (gen_000.npz, ...)")->required();
+  cmd->add_option("--n", a->n, "Number of clips")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of the first clip (clip i uses seed + i)")
+      ->capture_default_str();
+  cmd->add_option("--guidance", a->guidance, "CFG weight (default: the checkpoint's)");
+  cmd->add_option("--start", a->start,
+                  "Start clip: its first frame (or its frames, if >= h) starts every clip "
+                  "(default: the training clips' first frames in turn)");
+  cmd->add_option("--max-frames", a->max_frames, "Length limit (default: the checkpoint's)");
+  cmd->add_option("--model", a->model,
+                  "Robot MJCF for the body poses (default configs/robots/g1_29dof.xml)");
+  cmd->callback([a] {
+    const robot::RobotModel robot =
+        a->model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->model);
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    generator::Generator gen = generator::Generator::Load(a->ckpt);
+    if (gen.task_name() != task->name()) {
+      Fail("--ckpt {} was trained for task {}, not {}", a->ckpt, gen.task_name(), task->name());
+    }
+    if (a->max_frames > 0) {
+      generator::SampleOptions sample = gen.options().sample;
+      sample.max_frames = a->max_frames;
+      gen.SetSampleOptions(sample);
+    }
+    const Eigen::VectorXd goal = ParseGoal(a->goal, *task);
+    std::vector<motion::Clip> starts;
+    if (!a->start.empty()) {
+      starts.push_back(motion::ReadClip(a->start));
+    } else {
+      starts = gen.start_frames();
+      if (starts.empty()) Fail("--ckpt {} has no start frames; give --start", a->ckpt);
+    }
+    fs::create_directories(a->output);
+    const std::optional<double> guidance =
+        a->guidance >= 0 ? std::optional<double>(a->guidance) : std::nullopt;
+    Progress progress("generate", a->n);
+    for (int i = 0; i < a->n; ++i) {
+      const motion::Clip& start = starts[static_cast<size_t>(i) % starts.size()];
+      motion::Clip clip = gen.Generate(*task, goal, start, a->seed + i, guidance);
+      motion::ComputeForwardKinematics(robot.model(), clip);  // body poses for dart eval
+      const fs::path out = fs::path(a->output) / fmt::format("gen_{:03d}.npz", i);
+      motion::WriteClipNpz(clip, out);
+      progress.Tick();
+      fmt::print("{}: {} frames ({:.2f} s), achieved goal {} for {}\n", out.string(), clip.frames(),
+                 clip.duration(), Vec(task->AchievedGoal(clip)), Vec(goal));
+    }
+    progress.Done();
+  });
+}
+
+}  // namespace
+
+void AddGeneratorCommands(CLI::App& app) {
+  auto* group = app.add_subcommand("generator", "The motion generator: train, ablate, attention");
+  group->require_subcommand(1);
+  AddTrain(*group);
+  AddAblate(*group);
+  AddAttention(*group);
+  AddGenerate(app);
+}
+
+}  // namespace dart::cli

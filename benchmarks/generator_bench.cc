@@ -1,0 +1,124 @@
+// Generator throughput as ratios to this machine's libtorch float32 matmul rate, in one run:
+// training (tokens/s; model FLOPs = 3 x Generator::ForwardFlopsPerWindow per window, forward +
+// backward) and DDIM-10 sampling of one window with CFG (windows/s; 2 passes x 10 steps x the
+// forward FLOPs). `of_matmul` is the achieved model FLOP rate (wall clock) over the 512 x 512
+// matmul rate measured at start-up: the share of the machine's dense-matmul speed the generator
+// reaches. Model: the default windows (h 10, H 40) with a small network (width 64,
+// 2 + 2 layers), on the shared demo. Skips when the demo is not there. `peak_rss_MB`: the
+// process's peak resident memory after each benchmark (training runs first).
+//
+//   build/release/benchmarks/generator_bench
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "dart/core/paths.h"
+#include "dart/generator/generator.h"
+#include "dart/motion/clip_io.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+
+namespace {
+
+namespace gen = dart::generator;
+
+std::filesystem::path DemoPath() {
+  return dart::SharedDir() / "data/demos/omomo_sub3_largebox_003_g1.npz";
+}
+
+// Peak resident memory of the process so far (MB): training and sampling set it in turn.
+double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+double MatmulGflops() {
+  static const double rate = gen::MeasureMatmulGflops(512, 1.0);
+  return rate;
+}
+
+gen::GeneratorOptions BenchOptions() {
+  gen::GeneratorOptions o;
+  o.model.width = 64;
+  o.model.global_layers = 2;
+  o.model.local_layers = 2;
+  o.train.batch = 16;
+  o.train.steps = 5;
+  return o;
+}
+
+void BM_MatmulGflops(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(MatmulGflops());
+  state.counters["GFLOP/s"] = MatmulGflops();
+}
+BENCHMARK(BM_MatmulGflops)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_TrainTokens(benchmark::State& state) {
+  if (!std::filesystem::exists(DemoPath())) {
+    state.SkipWithError("shared demo not found");
+    return;
+  }
+  const dart::motion::Clip clip = dart::motion::ReadClip(DemoPath());
+  const auto task = dart::tasks::LoadTask("pick_place");
+  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  const gen::GeneratorOptions o = BenchOptions();
+  const double o_rows = o.history + o.horizon;
+  gen::Generator g(o, dart::motion::FrameFeatures::FromJointTable(robot.joints()), *task);
+  g.Train({clip}, *task);  // warm-up (and the statistics)
+  int64_t tokens = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const gen::TrainReport r = g.Train({clip}, *task);
+    tokens += r.tokens;
+    seconds += r.seconds;
+  }
+  const double windows = static_cast<double>(tokens) / (o_rows * 7.0);  // 7 groups per frame
+  const double model_gflops = 3.0 * g.ForwardFlopsPerWindow() * windows / seconds / 1e9;
+  state.counters["tokens/s"] = tokens / seconds;
+  state.counters["model_GFLOP/s"] = model_gflops;
+  state.counters["of_matmul"] = model_gflops / MatmulGflops();
+  state.counters["peak_rss_MB"] = PeakRssMb();
+}
+BENCHMARK(BM_TrainTokens)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_SampleDdim10(benchmark::State& state) {
+  if (!std::filesystem::exists(DemoPath())) {
+    state.SkipWithError("shared demo not found");
+    return;
+  }
+  const dart::motion::Clip clip = dart::motion::ReadClip(DemoPath());
+  const auto task = dart::tasks::LoadTask("pick_place");
+  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  gen::GeneratorOptions o = BenchOptions();
+  o.train.steps = 1;
+  gen::Generator g(o, dart::motion::FrameFeatures::FromJointTable(robot.joints()), *task);
+  g.Train({clip}, *task);
+  const auto windows = dart::motion::SegmentClip(clip, g.codec(), o.TrainWindows());
+  const auto& w = windows[windows.size() / 2];
+  const Eigen::VectorXd cond =
+      gen::WindowCondition(*task, task->AchievedGoal(clip), clip, w.anchor_frame);
+  const dart::motion::RowMatrix hist = w.features.topRows(o.history);
+  uint64_t seed = 0;
+  int64_t count = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g.SampleWindow(hist, cond, ++seed));
+    ++count;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double per_window = 2.0 * o.diffusion.ddim_steps * g.ForwardFlopsPerWindow();
+  const double model_gflops = per_window * static_cast<double>(count) / seconds / 1e9;
+  state.counters["windows/s"] = static_cast<double>(count) / seconds;
+  state.counters["model_GFLOP/s"] = model_gflops;
+  state.counters["of_matmul"] = model_gflops / MatmulGflops();
+  state.counters["peak_rss_MB"] = PeakRssMb();
+}
+BENCHMARK(BM_SampleDdim10)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,739 @@
+// The diffusion model around the denoiser: normalisation, training with per-token noise levels
+// and structured partial unmasking, EMA, DDIM sampling with history inpainting and CFG,
+// autoregressive stitching, and the checkpoint.
+#include "dart/generator/generator.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "dart/core/error.h"
+#include "dit.h"
+
+namespace dart::generator {
+
+namespace {
+
+constexpr int64_t kCheckpointVersion = 1;
+constexpr double kStdFloor = 1e-2;
+
+torch::Device PickDevice(const std::string& name) {
+  if (name == "cuda" || name == "auto") {
+    if (torch::cuda::is_available()) return torch::Device(torch::kCUDA, 0);
+    if (name == "cuda") {
+      Fail("generator: device 'cuda' asked for, but this libtorch has no CUDA device (use cpu)");
+    }
+  }
+  return torch::Device(torch::kCPU);
+}
+
+torch::Tensor ToTensor(const Eigen::VectorXd& v) {
+  return torch::from_blob(const_cast<double*>(v.data()), {v.size()}, torch::kFloat64).clone();
+}
+Eigen::VectorXd ToVector(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kCPU, torch::kFloat64).contiguous();
+  return Eigen::Map<const Eigen::VectorXd>(c.data_ptr<double>(), c.numel());
+}
+torch::Tensor ToTensor(const motion::RowMatrix& m) {
+  return torch::from_blob(const_cast<double*>(m.data()), {m.rows(), m.cols()}, torch::kFloat64)
+      .clone();
+}
+motion::RowMatrix ToRowMatrix(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kCPU, torch::kFloat64).contiguous();
+  return Eigen::Map<const motion::RowMatrix>(c.data_ptr<double>(), c.size(0), c.size(1));
+}
+
+// The root, joint, object and contact tracks only (what conditions and task metrics read).
+motion::Clip LightPrefix(const motion::Clip& clip, int frames) {
+  motion::Clip out;
+  out.fps = clip.fps;
+  out.root_pos = clip.root_pos.topRows(frames);
+  out.root_quat = clip.root_quat.topRows(frames);
+  out.joint_pos = clip.joint_pos.topRows(frames);
+  if (clip.has_object()) {
+    out.object_pos = clip.object_pos.topRows(frames);
+    out.object_quat = clip.object_quat.topRows(frames);
+  }
+  if (clip.has_contacts()) {
+    out.contacts = clip.contacts.topRows(frames);
+    out.contact_names = clip.contact_names;
+  }
+  out.metadata = clip.metadata;
+  return out;
+}
+
+void CopyParameters(torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard guard;
+  auto src = from.named_parameters();
+  auto dst = to.named_parameters();
+  for (auto& item : dst) item.value().copy_(src[item.key()]);
+  auto bsrc = from.named_buffers();
+  for (auto& item : to.named_buffers()) item.value().copy_(bsrc[item.key()]);
+}
+
+}  // namespace
+
+Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& goal,
+                                const motion::Clip& clip, int anchor_frame) {
+  if (goal.size() != task.dims()) {
+    Fail("generator: task {} has {} goal dims, the goal has {}", task.name(), task.dims(),
+         goal.size());
+  }
+  if (anchor_frame < 0 || anchor_frame >= clip.frames()) {
+    Fail("generator: anchor frame {} outside the clip's {} frames", anchor_frame, clip.frames());
+  }
+  const Eigen::VectorXd achieved = task.AchievedGoal(LightPrefix(clip, anchor_frame + 1));
+  const double yaw0 = motion::SplitYaw(clip.RootQuat(0)).yaw;
+  const double yaw = motion::SplitYaw(clip.RootQuat(anchor_frame)).yaw;
+  Eigen::VectorXd c(2 * goal.size() + 4);
+  c << goal, achieved, std::cos(yaw - yaw0), std::sin(yaw - yaw0), std::cos(yaw), std::sin(yaw);
+  return c;
+}
+
+struct Generator::Impl {
+  GeneratorOptions options;
+  motion::FrameFeatures codec;
+  std::string task;
+  int goal_dims = 0;
+  TokenLayout tokens;
+  torch::Device device{torch::kCPU};
+  Denoiser model{nullptr};
+  Denoiser ema{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer;
+  Eigen::VectorXd mean, std, cond_mean, cond_std;
+  bool has_stats = false;
+  int steps = 0;
+  std::vector<motion::Clip> starts;
+  std::vector<double> alpha_bar;
+  torch::Tensor alpha_table;   // [T + 1] float on device
+  torch::Tensor group_of_dim;  // [D] int64 on device
+
+  Impl(GeneratorOptions o, motion::FrameFeatures c, std::string task_name, int dims)
+      : options(std::move(o)),
+        codec(std::move(c)),
+        task(std::move(task_name)),
+        goal_dims(dims),
+        tokens(codec.layout(), options.history + options.horizon) {
+    options.Validate();
+    device = PickDevice(options.device);
+    const int d = codec.layout().dim();
+    mean = Eigen::VectorXd::Zero(d);
+    std = Eigen::VectorXd::Ones(d);
+    cond_mean = Eigen::VectorXd::Zero(CondDim());
+    cond_std = Eigen::VectorXd::Ones(CondDim());
+    DenoiserConfig cfg;
+    cfg.model = options.model;
+    cfg.rows = tokens.rows;
+    cfg.history = options.history;
+    cfg.dim = d;
+    cfg.cond_dim = CondDim();
+    for (const motion::GroupSpan& g : codec.layout().groups()) {
+      cfg.group_offsets.push_back(g.offset);
+      cfg.group_sizes.push_back(g.size);
+    }
+    cfg.global_groups = tokens.global_groups;
+    cfg.local_groups = tokens.local_groups;
+    torch::manual_seed(static_cast<uint64_t>(options.train.seed));
+    model = Denoiser(cfg);
+    ema = Denoiser(cfg);
+    CopyParameters(*model, *ema);
+    model->to(device);
+    ema->to(device);
+    ema->eval();
+    for (auto& p : ema->parameters()) p.set_requires_grad(false);
+    optimizer = std::make_unique<torch::optim::AdamW>(
+        model->parameters(),
+        torch::optim::AdamWOptions(options.train.lr).weight_decay(options.train.weight_decay));
+    alpha_bar = CosineAlphaBar(options.diffusion.train_steps);
+    alpha_table = torch::tensor(alpha_bar, torch::kFloat64).to(torch::kFloat32).to(device);
+    std::vector<int64_t> god(tokens.group_of_dim.begin(), tokens.group_of_dim.end());
+    group_of_dim = torch::tensor(god, torch::kInt64).to(device);
+  }
+
+  int CondDim() const { return 2 * goal_dims + 4; }
+
+  torch::Tensor NormFeatures(const motion::RowMatrix& raw) const {
+    motion::RowMatrix n = raw;
+    for (int r = 0; r < n.rows(); ++r) {
+      n.row(r) = (raw.row(r) - mean.transpose()).cwiseQuotient(std.transpose());
+    }
+    return ToTensor(n).to(torch::kFloat32);
+  }
+  torch::Tensor NormCond(const Eigen::VectorXd& c) const {
+    if (c.size() != CondDim()) {
+      Fail("generator: condition has {} values, the model expects {} (2 x goal dims + 4)", c.size(),
+           CondDim());
+    }
+    return ToTensor(Eigen::VectorXd((c - cond_mean).cwiseQuotient(cond_std))).to(torch::kFloat32);
+  }
+
+  // Per-dimension alpha_bar of per-token levels [B, R, G].
+  torch::Tensor AlphaOfLevels(const torch::Tensor& level) const {
+    const torch::Tensor per_dim = level.index_select(2, group_of_dim);  // [B, R, D]
+    return alpha_table.index_select(0, per_dim.flatten()).view(per_dim.sizes());
+  }
+
+  // x0 of the EMA model, guided: x0_u + w (x0_c - x0_u).
+  torch::Tensor GuidedX0(const torch::Tensor& x, const torch::Tensor& level,
+                         const torch::Tensor& main, const torch::Tensor& cond, double w,
+                         bool unconditional) {
+    const auto bool_opts = torch::TensorOptions().dtype(torch::kBool).device(device);
+    if (unconditional) {
+      return ema->forward(x, level, main, cond, torch::ones({x.size(0)}, bool_opts));
+    }
+    const int64_t b = x.size(0);
+    const torch::Tensor drop =
+        torch::cat({torch::zeros({b}, bool_opts), torch::ones({b}, bool_opts)});
+    const torch::Tensor out =
+        ema->forward(torch::cat({x, x}), torch::cat({level, level}), torch::cat({main, main}),
+                     torch::cat({cond, cond}), drop);
+    const torch::Tensor xc = out.narrow(0, 0, b), xu = out.narrow(0, b, b);
+    return xu + w * (xc - xu);
+  }
+};
+
+Generator::Generator(GeneratorOptions options, motion::FrameFeatures codec,
+                     const tasks::Task& task) {
+  if (codec.layout().with_object() != task.has_box()) {
+    Fail("generator: task {} {} a box, but the feature layout {} object groups", task.name(),
+         task.has_box() ? "has" : "has no", codec.layout().with_object() ? "has" : "lacks");
+  }
+  impl_ = std::make_unique<Impl>(std::move(options), std::move(codec), task.name(), task.dims());
+}
+Generator::Generator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Generator::~Generator() = default;
+Generator::Generator(Generator&&) noexcept = default;
+Generator& Generator::operator=(Generator&&) noexcept = default;
+
+const GeneratorOptions& Generator::options() const { return impl_->options; }
+const motion::FrameFeatures& Generator::codec() const { return impl_->codec; }
+const std::string& Generator::task_name() const { return impl_->task; }
+int Generator::goal_dims() const { return impl_->goal_dims; }
+std::string Generator::device() const { return impl_->device.is_cuda() ? "cuda" : "cpu"; }
+int Generator::trained_steps() const { return impl_->steps; }
+void Generator::SetSampleOptions(const SampleOptions& sample) { impl_->options.sample = sample; }
+void Generator::SetTrainSteps(int steps) {
+  if (steps < 0) Fail("generator: training steps must be >= 0, got {}", steps);
+  impl_->options.train.steps = steps;
+}
+Eigen::VectorXd Generator::feature_mean() const { return impl_->mean; }
+Eigen::VectorXd Generator::feature_std() const { return impl_->std; }
+const std::vector<motion::Clip>& Generator::start_frames() const { return impl_->starts; }
+
+int64_t Generator::parameter_count() const {
+  int64_t n = 0;
+  for (const auto& p : impl_->model->parameters()) n += p.numel();
+  return n;
+}
+
+double Generator::ForwardFlopsPerWindow() const {
+  const Impl& m = *impl_;
+  const ModelOptions& mo = m.options.model;
+  const double w = mo.width, hidden = std::max(1L, std::lround(mo.width * mo.mlp_ratio));
+  const double rows = m.tokens.rows;
+  const bool dual = mo.architecture == Architecture::kDual;
+  const double ng = dual ? m.tokens.GlobalTokens() : rows * m.tokens.groups;
+  const double nl = dual ? m.tokens.LocalTokens() : 0.0;
+  const double block = 4 * w * w + 2 * w * hidden;  // q k v o + MLP, per token
+  double macs = 0.0;
+  // Embeddings and output heads: group in/out maps, level MLP.
+  for (const motion::GroupSpan& g : m.codec.layout().groups()) macs += rows * 2 * g.size * w;
+  macs += (ng + nl) * 2 * w * w;
+  const int global_layers = dual ? mo.global_layers : mo.flat_layers;
+  macs += global_layers * (ng * block + 2 * ng * ng * w);
+  if (dual) {
+    // self-attention + MLP, cross-attention q/o on local tokens, k/v on global tokens.
+    macs += mo.local_layers *
+            (nl * block + 2 * nl * nl * w + 2 * nl * w * w + 2 * ng * w * w + 2 * nl * ng * w);
+  }
+  return 2.0 * macs;
+}
+
+TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks::Task& task,
+                             const std::function<void(int, double)>& on_step) {
+  Impl& m = *impl_;
+  if (task.name() != m.task) Fail("generator: trained for task {}, not {}", m.task, task.name());
+  if (clips.empty()) Fail("generator: no training clips");
+  const motion::WindowSpec spec = m.options.TrainWindows();
+  const int rows = spec.rows(), dim = m.codec.layout().dim(), h = m.options.history;
+
+  // Windows and their conditions; each clip is labelled with the goal it achieves.
+  std::vector<motion::RowMatrix> feats;
+  std::vector<Eigen::VectorXd> conds;
+  std::vector<motion::Clip> starts;
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const motion::Clip light = LightPrefix(clips[i], clips[i].frames());
+    if (m.codec.layout().with_object() && !light.has_object()) {
+      Fail("generator: training clip {} has no object, but task {} needs one", i, m.task);
+    }
+    const Eigen::VectorXd goal = task.AchievedGoal(light);
+    for (const motion::Window& w : motion::SegmentClip(light, m.codec, spec)) {
+      feats.push_back(w.features);
+      conds.push_back(WindowCondition(task, goal, light, w.anchor_frame));
+    }
+    starts.push_back(motion::SliceFrames(light, 0, 1));
+  }
+  const int n = static_cast<int>(feats.size());
+  if (!m.has_stats) {
+    Eigen::VectorXd s1 = Eigen::VectorXd::Zero(dim), s2 = Eigen::VectorXd::Zero(dim);
+    for (const auto& f : feats) {
+      s1 += f.colwise().sum().transpose();
+      s2 += f.array().square().matrix().colwise().sum().transpose();
+    }
+    const double count = static_cast<double>(n) * rows;
+    m.mean = s1 / count;
+    m.std =
+        (s2 / count - m.mean.cwiseProduct(m.mean)).cwiseMax(0.0).cwiseSqrt().cwiseMax(kStdFloor);
+    const int cd = m.CondDim();
+    Eigen::VectorXd c1 = Eigen::VectorXd::Zero(cd), c2 = Eigen::VectorXd::Zero(cd);
+    for (const auto& c : conds) {
+      c1 += c;
+      c2 += c.cwiseProduct(c);
+    }
+    m.cond_mean = c1 / n;
+    m.cond_std = (c2 / n - m.cond_mean.cwiseProduct(m.cond_mean))
+                     .cwiseMax(0.0)
+                     .cwiseSqrt()
+                     .cwiseMax(kStdFloor);
+    m.has_stats = true;
+    m.starts = starts;
+  }
+  std::vector<torch::Tensor> xs, cs;
+  for (int i = 0; i < n; ++i) {
+    xs.push_back(m.NormFeatures(feats[i]));
+    cs.push_back(m.NormCond(conds[i]));
+  }
+  const torch::Tensor data = torch::stack(xs).to(m.device);  // [N, R, D]
+  const torch::Tensor data_cond = torch::stack(cs).to(m.device);
+
+  const TrainOptions& to = m.options.train;
+  std::mt19937_64 rng(static_cast<uint64_t>(to.seed) * 7919 + static_cast<uint64_t>(m.steps));
+  torch::manual_seed(static_cast<uint64_t>(to.seed) + static_cast<uint64_t>(m.steps));
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  const int b = to.batch, groups = m.tokens.groups;
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64);
+  torch::Tensor loss_mask = torch::zeros({1, rows, 1});
+  loss_mask.narrow(1, h, rows - h).fill_(1.0);
+  loss_mask = loss_mask.to(m.device);
+
+  TrainReport report;
+  report.windows = n;
+  const auto t0 = std::chrono::steady_clock::now();
+  double acc = 0.0;
+  int acc_n = 0;
+  m.model->train();
+  for (int s = 0; s < to.steps; ++s) {
+    std::vector<int64_t> idx(b), main(b);
+    std::vector<int64_t> levels(static_cast<size_t>(b) * rows * groups);
+    std::vector<uint8_t> drop(b);
+    for (int j = 0; j < b; ++j) {
+      idx[j] = pick(rng);
+      const NoisePlan plan =
+          SampleNoisePlan(m.tokens, h, m.options.diffusion.train_steps, m.options.diffusion, rng);
+      main[j] = plan.main_level;
+      drop[j] = plan.drop_goal ? 1 : 0;
+      for (int r = 0; r < rows; ++r) {
+        for (int g = 0; g < groups; ++g) {
+          levels[(static_cast<size_t>(j) * rows + r) * groups + g] = plan.level(r, g);
+        }
+      }
+    }
+    const torch::Tensor ti = torch::tensor(idx, i64).to(m.device);
+    const torch::Tensor level = torch::tensor(levels, i64).view({b, rows, groups}).to(m.device);
+    const torch::Tensor tmain = torch::tensor(main, i64).to(m.device);
+    const torch::Tensor tdrop =
+        torch::from_blob(drop.data(), {b}, torch::kUInt8).to(torch::kBool).to(m.device);
+    const torch::Tensor x0 = data.index_select(0, ti);
+    const torch::Tensor cond = data_cond.index_select(0, ti);
+    const torch::Tensor ab = m.AlphaOfLevels(level);
+    const torch::Tensor xt = torch::sqrt(ab) * x0 + torch::sqrt(1 - ab) * torch::randn_like(x0);
+    const torch::Tensor pred = m.model->forward(xt, level, tmain, cond, tdrop);
+    const torch::Tensor loss =
+        ((pred - x0).square() * loss_mask).sum() / (loss_mask.sum() * b * dim);
+    m.optimizer->zero_grad();
+    loss.backward();
+    torch::nn::utils::clip_grad_norm_(m.model->parameters(), 1.0);
+    m.optimizer->step();
+    {
+      torch::NoGradGuard guard;
+      auto src = m.model->named_parameters();
+      for (auto& item : m.ema->named_parameters()) {
+        item.value().mul_(to.ema).add_(src[item.key()], 1.0 - to.ema);
+      }
+    }
+    ++m.steps;
+    const double l = loss.item<double>();
+    acc += l;
+    ++acc_n;
+    report.tokens += static_cast<int64_t>(b) * rows * groups;
+    if (acc_n == to.log_every || s + 1 == to.steps) {
+      report.loss_steps.push_back(m.steps);
+      report.losses.push_back(acc / acc_n);
+      acc = 0.0;
+      acc_n = 0;
+    }
+    if (on_step) on_step(s + 1, l);
+  }
+  m.model->eval();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!report.losses.empty()) {
+    report.first_loss = report.losses.front();
+    report.last_loss = report.losses.back();
+  }
+  return report;
+}
+
+motion::RowMatrix Generator::SampleWindow(const motion::RowMatrix& history,
+                                          const Eigen::VectorXd& condition, uint64_t seed,
+                                          std::optional<double> guidance,
+                                          bool unconditional) const {
+  Impl& m = *impl_;
+  const int h = m.options.history, rows = m.tokens.rows, dim = m.codec.layout().dim();
+  if (history.rows() != h || history.cols() != dim) {
+    Fail("generator: history must be [{}, {}] features, got [{}, {}]", h, dim, history.rows(),
+         history.cols());
+  }
+  torch::NoGradGuard guard;
+  const double w = guidance.value_or(m.options.diffusion.guidance);
+  const torch::Tensor hist = m.NormFeatures(history).unsqueeze(0).to(m.device);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::vector<float> noise(static_cast<size_t>(rows - h) * dim);
+  for (float& v : noise) v = normal(rng);
+  torch::Tensor x = torch::cat(
+      {hist, torch::from_blob(noise.data(), {1, rows - h, dim}, torch::kFloat32).to(m.device)}, 1);
+  const torch::Tensor cond = m.NormCond(condition).unsqueeze(0).to(m.device);
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64).device(m.device);
+  const std::vector<int> ks =
+      DdimLevels(m.options.diffusion.train_steps, m.options.diffusion.ddim_steps);
+  for (size_t i = 0; i + 1 < ks.size(); ++i) {
+    torch::Tensor level = torch::full({1, rows, m.tokens.groups}, ks[i], i64);
+    level.narrow(1, 0, h).zero_();
+    const torch::Tensor main = torch::full({1}, ks[i], i64);
+    const torch::Tensor x0 = m.GuidedX0(x, level, main, cond, w, unconditional);
+    const double a = m.alpha_bar[ks[i]], an = m.alpha_bar[ks[i + 1]];
+    const torch::Tensor eps = (x - std::sqrt(a) * x0) / std::sqrt(std::max(1.0 - a, 1e-12));
+    x = std::sqrt(an) * x0 + std::sqrt(1.0 - an) * eps;
+    x.narrow(1, 0, h).copy_(hist);  // inpainting: the history is given at every step
+  }
+  motion::RowMatrix out = ToRowMatrix(x.squeeze(0));
+  for (int r = 0; r < rows; ++r) {
+    out.row(r) = out.row(r).cwiseProduct(m.std.transpose()) + m.mean.transpose();
+  }
+  out.topRows(h) = history;  // exactly the given history
+  return out;
+}
+
+Eigen::MatrixXf Generator::Denoise(const Eigen::MatrixXf& noisy, const Eigen::MatrixXi& level,
+                                   const Eigen::VectorXd& condition, bool drop_goal,
+                                   bool ema) const {
+  Impl& m = *impl_;
+  const int rows = m.tokens.rows, dim = m.codec.layout().dim(), groups = m.tokens.groups;
+  if (noisy.rows() != rows || noisy.cols() != dim || level.rows() != rows ||
+      level.cols() != groups) {
+    Fail("generator: Denoise wants [{}, {}] features and [{}, {}] levels", rows, dim, rows, groups);
+  }
+  torch::NoGradGuard guard;
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xr = noisy;
+  const Eigen::Matrix<int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> lr =
+      level.cast<int64_t>();
+  const torch::Tensor x =
+      torch::from_blob(const_cast<float*>(xr.data()), {1, rows, dim}, torch::kFloat32)
+          .clone()
+          .to(m.device);
+  const torch::Tensor lv =
+      torch::from_blob(const_cast<int64_t*>(lr.data()), {1, rows, groups}, torch::kInt64)
+          .clone()
+          .to(m.device);
+  const torch::Tensor main = std::get<0>(lv.view({1, -1}).max(1));
+  const torch::Tensor drop =
+      torch::full({1}, drop_goal, torch::TensorOptions().dtype(torch::kBool).device(m.device));
+  Denoiser& net = ema ? m.ema : m.model;
+  const bool was_training = net->is_training();
+  net->eval();
+  const torch::Tensor out =
+      net->forward(x, lv, main, m.NormCond(condition).unsqueeze(0).to(m.device), drop)
+          .squeeze(0)
+          .to(torch::kCPU)
+          .contiguous();
+  if (was_training) net->train();
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> res =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          out.data_ptr<float>(), rows, dim);
+  return res;
+}
+
+Eigen::MatrixXd Generator::GroupCrossAttention(const motion::RowMatrix& window,
+                                               const Eigen::VectorXd& condition) const {
+  Impl& m = *impl_;
+  if (m.options.model.architecture != Architecture::kDual) {
+    Fail("generator: cross-attention exists only in the dual-branch model");
+  }
+  const int rows = m.tokens.rows;
+  if (window.rows() != rows || window.cols() != m.codec.layout().dim()) {
+    Fail("generator: the window must be [{}, {}] features", rows, m.codec.layout().dim());
+  }
+  torch::NoGradGuard guard;
+  const torch::Tensor x = m.NormFeatures(window).unsqueeze(0).to(m.device);
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64).device(m.device);
+  const torch::Tensor level = torch::zeros({1, rows, m.tokens.groups}, i64);
+  std::vector<torch::Tensor> weights;
+  m.ema->forward(x, level, torch::zeros({1}, i64), m.NormCond(condition).unsqueeze(0).to(m.device),
+                 torch::zeros({1}, torch::TensorOptions().dtype(torch::kBool).device(m.device)),
+                 &weights);
+  const int nl = static_cast<int>(m.tokens.local_groups.size());
+  const int ng = static_cast<int>(m.tokens.global_groups.size());
+  // [layers, 1, R * nl, R * ng] -> mean over layers -> [R, nl, R, ng] -> mean over query frames,
+  // sum over key frames.
+  const torch::Tensor avg = torch::stack(weights).mean(0).squeeze(0).view({rows, nl, rows, ng});
+  const torch::Tensor groups = avg.sum(2).mean(0).to(torch::kCPU, torch::kFloat64).contiguous();
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      groups.data_ptr<double>(), nl, ng);
+}
+
+motion::Clip Generator::Generate(const tasks::Task& task, const Eigen::VectorXd& goal,
+                                 const motion::Clip& start, uint64_t seed,
+                                 std::optional<double> guidance) const {
+  Impl& m = *impl_;
+  if (task.name() != m.task) Fail("generator: trained for task {}, not {}", m.task, task.name());
+  if (start.frames() < 1) Fail("generator: the start clip has no frames");
+  const bool with_object = m.codec.layout().with_object();
+  if (with_object && !start.has_object()) {
+    Fail("generator: task {} needs a start clip with the object pose", m.task);
+  }
+  const int h = m.options.history;
+  motion::Clip out = LightPrefix(start, start.frames());
+  if (!with_object) {
+    out.object_pos.resize(0, 3);
+    out.object_quat.resize(0, 4);
+  }
+  out.contacts.resize(out.frames(), 0);
+  out.contact_names.clear();
+  const int prefix = out.frames();
+  int segments = 0;
+  while (true) {
+    const int last = out.frames() - 1;
+    std::vector<int> frames(h);
+    for (int i = 0; i < h; ++i) frames[i] = std::max(0, last - (h - 1) + i);
+    const motion::AnchorPose anchor = motion::AnchorAt(out, last);
+    const motion::RowMatrix history = m.codec.Encode(out, frames, anchor, h - 1);
+    const Eigen::VectorXd cond = WindowCondition(task, goal, out, last);
+    const uint64_t s = seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(segments);
+    const motion::RowMatrix window = SampleWindow(history, cond, s, guidance);
+    const motion::Clip decoded = m.codec.Decode(window, anchor, out.fps, with_object);
+    const int add = std::min(m.options.horizon, m.options.sample.max_frames - out.frames());
+    const int t0 = out.frames();
+    const int total = t0 + add;
+    out.root_pos.conservativeResize(total, 3);
+    out.root_quat.conservativeResize(total, 4);
+    out.joint_pos.conservativeResize(total, Eigen::NoChange);
+    if (with_object) {
+      out.object_pos.conservativeResize(total, 3);
+      out.object_quat.conservativeResize(total, 4);
+    }
+    for (int i = 0; i < add; ++i) {
+      const int r = h + i, t = t0 + i;
+      out.root_pos.row(t) = decoded.root_pos.row(r);
+      out.root_quat.row(t) = decoded.root_quat.row(r);
+      if (out.root_quat.row(t).dot(out.root_quat.row(t - 1)) < 0) out.root_quat.row(t) *= -1.0;
+      out.joint_pos.row(t) = decoded.joint_pos.row(r);
+      if (with_object) {
+        out.object_pos.row(t) = decoded.object_pos.row(r);
+        out.object_quat.row(t) = decoded.object_quat.row(r);
+        if (out.object_quat.row(t).dot(out.object_quat.row(t - 1)) < 0) {
+          out.object_quat.row(t) *= -1.0;
+        }
+      }
+    }
+    out.contacts.resize(total, 0);
+    ++segments;
+    if (out.frames() >= m.options.sample.max_frames || add <= 0) break;
+    if (segments >= m.options.sample.min_segments) {
+      const Eigen::VectorXd achieved = task.AchievedGoal(out);
+      if ((achieved - goal).norm() <= m.options.sample.goal_tolerance) break;
+    }
+  }
+  out.metadata["task"] = m.task;
+  std::string g;
+  for (int i = 0; i < goal.size(); ++i) g += fmt::format("{}{}", i ? "," : "", goal(i));
+  out.metadata["goal"] = g;
+  out.metadata["generator"] =
+      m.options.model.architecture == Architecture::kDual ? "dual_dit" : "flat_dit";
+  out.metadata["generator_seed"] = std::to_string(seed);
+  out.metadata["generator_segments"] = std::to_string(segments);
+  out.metadata["generator_start_frames"] = std::to_string(prefix);
+  out.metadata["source"] = "dart generate";
+  return out;
+}
+
+double MeasureMatmulGflops(int size, double seconds, const std::string& device_name) {
+  if (size < 1) Fail("matmul benchmark: size must be >= 1, got {}", size);
+  const torch::Device device = PickDevice(device_name);
+  torch::NoGradGuard guard;
+  const torch::Tensor a = torch::randn({size, size}).to(device);
+  const torch::Tensor b = torch::randn({size, size}).to(device);
+  torch::Tensor c = torch::matmul(a, b);  // warm-up
+  auto sync = [&] {
+    if (device.is_cuda()) c.cpu();
+  };
+  sync();
+  int64_t count = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double elapsed = 0.0;
+  while (elapsed < seconds || count == 0) {
+    for (int i = 0; i < 4; ++i) c = torch::matmul(a, b);
+    count += 4;
+    sync();
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return 2.0 * size * size * static_cast<double>(size) * static_cast<double>(count) / elapsed / 1e9;
+}
+
+// ---- Checkpoint ------------------------------------------------------------------------------
+
+namespace {
+
+torch::Tensor StackRows(const std::vector<motion::Clip>& clips,
+                        motion::RowMatrix motion::Clip::*field, int cols) {
+  motion::RowMatrix m(static_cast<int>(clips.size()), cols);
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const motion::RowMatrix& f = clips[i].*field;
+    if (f.rows() > 0) {
+      m.row(static_cast<int>(i)) = f.row(0);
+    } else {
+      m.row(static_cast<int>(i)).setZero();
+    }
+  }
+  return ToTensor(m);
+}
+
+}  // namespace
+
+void Generator::Save(const std::filesystem::path& path) const {
+  const Impl& m = *impl_;
+  torch::serialize::OutputArchive ar;
+  ar.write("version", torch::tensor(kCheckpointVersion));
+  ar.write("options", c10::IValue(m.options.ToYaml()));
+  ar.write("task", c10::IValue(m.task));
+  ar.write("goal_dims", torch::tensor(static_cast<int64_t>(m.goal_dims)));
+  ar.write("with_object", torch::tensor(static_cast<int64_t>(m.codec.layout().with_object())));
+  ar.write("default_q", ToTensor(m.codec.default_q()));
+  ar.write("steps", torch::tensor(static_cast<int64_t>(m.steps)));
+  ar.write("has_stats", torch::tensor(static_cast<int64_t>(m.has_stats)));
+  ar.write("mean", ToTensor(m.mean));
+  ar.write("std", ToTensor(m.std));
+  ar.write("cond_mean", ToTensor(m.cond_mean));
+  ar.write("cond_std", ToTensor(m.cond_std));
+  const int nj = static_cast<int>(m.codec.default_q().size());
+  ar.write("start_count", torch::tensor(static_cast<int64_t>(m.starts.size())));
+  if (!m.starts.empty()) {
+    ar.write("start_root_pos", StackRows(m.starts, &motion::Clip::root_pos, 3));
+    ar.write("start_root_quat", StackRows(m.starts, &motion::Clip::root_quat, 4));
+    ar.write("start_joint_pos", StackRows(m.starts, &motion::Clip::joint_pos, nj));
+    ar.write("start_object_pos", StackRows(m.starts, &motion::Clip::object_pos, 3));
+    ar.write("start_object_quat", StackRows(m.starts, &motion::Clip::object_quat, 4));
+    std::vector<double> fps;
+    for (const auto& c : m.starts) fps.push_back(c.fps);
+    ar.write("start_fps", torch::tensor(fps, torch::kFloat64));
+  }
+  torch::serialize::OutputArchive model, ema, optim;
+  m.model->save(model);
+  m.ema->save(ema);
+  m.optimizer->save(optim);
+  ar.write("model", model);
+  ar.write("ema", ema);
+  ar.write("optimizer", optim);
+  try {
+    ar.save_to(path.string());
+  } catch (const std::exception& e) {
+    Fail("generator: cannot write checkpoint {}: {}", path.string(), e.what());
+  }
+}
+
+Generator Generator::Load(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path))
+    Fail("generator: checkpoint {} does not exist", path.string());
+  torch::serialize::InputArchive ar;
+  try {
+    ar.load_from(path.string());
+  } catch (const std::exception& e) {
+    Fail("generator: {} is not a generator checkpoint ({})", path.string(),
+         std::string(e.what()).substr(0, 200));
+  }
+  auto read_tensor = [&](const std::string& key) {
+    torch::Tensor t;
+    if (!ar.try_read(key, t)) Fail("generator: checkpoint {} lacks '{}'", path.string(), key);
+    return t;
+  };
+  auto read_string = [&](const std::string& key) {
+    c10::IValue v;
+    if (!ar.try_read(key, v) || !v.isString()) {
+      Fail("generator: checkpoint {} lacks the string '{}'", path.string(), key);
+    }
+    return v.toStringRef();
+  };
+  const int64_t version = read_tensor("version").item<int64_t>();
+  if (version != kCheckpointVersion) {
+    Fail("generator: checkpoint {} has format version {}, expected {}", path.string(), version,
+         kCheckpointVersion);
+  }
+  const GeneratorOptions options = GeneratorOptions::FromConfig(
+      Config::Parse(read_string("options"), path.string() + " (options)"));
+  const bool with_object = read_tensor("with_object").item<int64_t>() != 0;
+  motion::FrameFeatures codec(motion::FeatureLayout(with_object),
+                              ToVector(read_tensor("default_q")));
+  auto impl = std::make_unique<Impl>(options, std::move(codec), read_string("task"),
+                                     static_cast<int>(read_tensor("goal_dims").item<int64_t>()));
+  Impl& m = *impl;
+  m.steps = static_cast<int>(read_tensor("steps").item<int64_t>());
+  m.has_stats = read_tensor("has_stats").item<int64_t>() != 0;
+  m.mean = ToVector(read_tensor("mean"));
+  m.std = ToVector(read_tensor("std"));
+  m.cond_mean = ToVector(read_tensor("cond_mean"));
+  m.cond_std = ToVector(read_tensor("cond_std"));
+  const int64_t starts = read_tensor("start_count").item<int64_t>();
+  if (starts > 0) {
+    const motion::RowMatrix rp = ToRowMatrix(read_tensor("start_root_pos"));
+    const motion::RowMatrix rq = ToRowMatrix(read_tensor("start_root_quat"));
+    const motion::RowMatrix jp = ToRowMatrix(read_tensor("start_joint_pos"));
+    const motion::RowMatrix op = ToRowMatrix(read_tensor("start_object_pos"));
+    const motion::RowMatrix oq = ToRowMatrix(read_tensor("start_object_quat"));
+    const Eigen::VectorXd fps = ToVector(read_tensor("start_fps"));
+    for (int i = 0; i < starts; ++i) {
+      motion::Clip c;
+      c.fps = fps(i);
+      c.root_pos = rp.row(i);
+      c.root_quat = rq.row(i);
+      c.joint_pos = jp.row(i);
+      if (with_object) {
+        c.object_pos = op.row(i);
+        c.object_quat = oq.row(i);
+      }
+      m.starts.push_back(std::move(c));
+    }
+  }
+  torch::serialize::InputArchive model, ema, optim;
+  try {
+    if (!ar.try_read("model", model) || !ar.try_read("ema", ema) ||
+        !ar.try_read("optimizer", optim)) {
+      Fail("generator: checkpoint {} lacks model, ema or optimizer", path.string());
+    }
+    m.model->load(model);
+    m.ema->load(ema);
+    m.optimizer->load(optim);
+  } catch (const c10::Error& e) {
+    Fail("generator: checkpoint {} does not match its options: {}", path.string(),
+         std::string(e.what()).substr(0, 300));
+  }
+  m.model->to(m.device);
+  m.ema->to(m.device);
+  m.model->eval();
+  m.ema->eval();
+  return Generator(std::move(impl));
+}
+
+}  // namespace dart::generator

@@ -1,0 +1,136 @@
+#include "dart/seeds/seed_options.h"
+
+#include "dart/core/error.h"
+#include "dart/core/paths.h"
+
+namespace dart::seeds {
+namespace {
+
+// Reads `distance` and `angle_deg` lists (or `height` and `distance` for the hand-off) of the
+// same length into goal pairs.
+std::vector<Eigen::Vector2d> ReadPairs(const Config& s, const std::string& a, const std::string& b,
+                                       const std::vector<Eigen::Vector2d>& fallback) {
+  if (!s.Has(a) && !s.Has(b)) return fallback;
+  const std::vector<double> x = s.GetDoubles(a);
+  const std::vector<double> y = s.GetDoubles(b);
+  if (x.size() != y.size() || x.empty()) {
+    Fail("{}: {}.{} and {}.{} must be non-empty lists of the same length (got {} and {})", s.file(),
+         s.prefix(), a, s.prefix(), b, x.size(), y.size());
+  }
+  std::vector<Eigen::Vector2d> out;
+  for (size_t i = 0; i < x.size(); ++i) out.emplace_back(x[i], y[i]);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> Polar(std::initializer_list<std::pair<double, double>> v) {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& [d, a] : v) out.emplace_back(d, a);
+  return out;
+}
+
+}  // namespace
+
+SeedOptions SeedOptions::FromConfig(const Config& section) {
+  SeedOptions o;
+  o.goals.push = Polar({{1.0, 20.0}, {1.33, -30.0}, {1.67, 10.0}, {2.0, -15.0}});
+  o.goals.kick = o.goals.push;
+  o.goals.pick_place = o.goals.push;
+  o.goals.handoff = Polar({{0.95, 0.35}, {1.05, 0.4}});
+
+  o.fps = section.GetDouble("fps", o.fps, Range::Between(10, 1000));
+  o.filter = section.GetBool("filter", o.filter);
+  o.filter_config = section.GetString("filter_config", o.filter_config);
+  o.goal_tolerance = section.GetDouble("goal_tolerance", o.goal_tolerance, Range::Between(1e-4, 1));
+  o.goal_iterations =
+      static_cast<int>(section.GetInt("goal_iterations", o.goal_iterations, Range::Between(1, 20)));
+
+  const Config g = section.Section("gait", true);
+  GaitOptions& ga = o.gait;
+  ga.step_length = g.GetDouble("step_length", ga.step_length, Range::Between(0.02, 0.6));
+  ga.step_width = g.GetDouble("step_width", ga.step_width, Range::Between(0.0, 0.5));
+  ga.double_support = g.GetDouble("double_support", ga.double_support, Range::Between(0.02, 2));
+  ga.single_support = g.GetDouble("single_support", ga.single_support, Range::Between(0.1, 3));
+  ga.swing_height = g.GetDouble("swing_height", ga.swing_height, Range::Between(0.0, 0.3));
+  ga.weight_shift = g.GetDouble("weight_shift", ga.weight_shift, Range::Between(0.02, 3));
+  ga.preview_time = g.GetDouble("preview_time", ga.preview_time, Range::Between(0.1, 5));
+
+  const Config i = section.Section("ik", true);
+  SeedIkOptions& ik = o.ik;
+  ik.max_iterations =
+      static_cast<int>(i.GetInt("max_iterations", ik.max_iterations, Range::Between(1, 10000)));
+  ik.foot_weight = i.GetDouble("foot_weight", ik.foot_weight, Range::AtLeast(0));
+  ik.foot_position_tolerance =
+      i.GetDouble("foot_position_tolerance", ik.foot_position_tolerance, Range::Between(1e-6, 1));
+  ik.foot_orientation_tolerance = i.GetDouble(
+      "foot_orientation_tolerance", ik.foot_orientation_tolerance, Range::Between(1e-6, 1));
+  ik.com_weight = i.GetDouble("com_weight", ik.com_weight, Range::AtLeast(0));
+  ik.com_tolerance = i.GetDouble("com_tolerance", ik.com_tolerance, Range::Between(1e-6, 1));
+  ik.com_height_weight = i.GetDouble("com_height_weight", ik.com_height_weight, Range::AtLeast(0));
+  ik.com_height_tolerance =
+      i.GetDouble("com_height_tolerance", ik.com_height_tolerance, Range::Between(1e-6, 1));
+  ik.hand_weight = i.GetDouble("hand_weight", ik.hand_weight, Range::AtLeast(0));
+  ik.hand_tolerance = i.GetDouble("hand_tolerance", ik.hand_tolerance, Range::Between(1e-6, 1));
+  ik.free_hand_weight = i.GetDouble("free_hand_weight", ik.free_hand_weight, Range::AtLeast(0));
+  ik.free_hand_tolerance =
+      i.GetDouble("free_hand_tolerance", ik.free_hand_tolerance, Range::Between(1e-6, 10));
+  ik.pelvis_weight = i.GetDouble("pelvis_weight", ik.pelvis_weight, Range::AtLeast(0));
+  ik.palm_orientation_weight =
+      i.GetDouble("palm_orientation_weight", ik.palm_orientation_weight, Range::AtLeast(0));
+  ik.posture_weight = i.GetDouble("posture_weight", ik.posture_weight, Range::Between(0, 10));
+  ik.default_pull = i.GetDouble("default_pull", ik.default_pull, Range::Between(0, 1));
+
+  const Config b = section.Section("body", true);
+  BodyOptions& bo = o.body;
+  bo.crouch = b.GetDouble("crouch", bo.crouch, Range::Between(0, 0.5));
+  bo.push_crouch = b.GetDouble("push_crouch", bo.push_crouch, Range::Between(0, 0.5));
+  bo.grasp_height = b.GetDouble("grasp_height", bo.grasp_height, Range::Between(0, 3));
+  bo.push_height = b.GetDouble("push_height", bo.push_height, Range::Between(0, 3));
+  bo.push_spread = b.GetDouble("push_spread", bo.push_spread, Range::Between(0, 0.5));
+  bo.hand_offset = b.GetDouble("hand_offset", bo.hand_offset, Range::Between(-0.1, 0.1));
+  bo.reach = b.GetDouble("reach", bo.reach, Range::Between(0.1, 3));
+  bo.carry_height = b.GetDouble("carry_height", bo.carry_height, Range::Between(0.1, 3));
+  bo.carry_reach = b.GetDouble("carry_reach", bo.carry_reach, Range::Between(0.1, 3));
+  bo.lean = b.GetDouble("lean", bo.lean, Range::Between(-0.1, 0.1));
+
+  const Config s = section.Section("script", true);
+  ScriptOptions& sc = o.script;
+  auto dur = [&](const char* key, double& v) { v = s.GetDouble(key, v, Range::Between(0, 20)); };
+  dur("stand", sc.stand);
+  dur("approach", sc.approach);
+  dur("reach", sc.reach);
+  dur("grip", sc.grip);
+  dur("lift", sc.lift);
+  dur("lower", sc.lower);
+  dur("release", sc.release);
+  dur("settle", sc.settle);
+  dur("present_hold", sc.present_hold);
+  dur("kick_back", sc.kick_back);
+  dur("kick_strike", sc.kick_strike);
+  dur("kick_return", sc.kick_return);
+  dur("kick_backswing", sc.kick_backswing);
+  dur("kick_height", sc.kick_height);
+  dur("kick_slide", sc.kick_slide);
+  dur("kick_standoff", sc.kick_standoff);
+  sc.kick_foot_yaw = s.GetDouble("kick_foot_yaw", sc.kick_foot_yaw, Range::Between(0, 1.6));
+  sc.kick_depth = s.GetDouble("kick_depth", sc.kick_depth, Range::Between(0, 0.1));
+  for (const double v : {sc.reach, sc.lift, sc.lower, sc.release, sc.kick_back, sc.kick_strike,
+                         sc.kick_return, sc.kick_slide}) {
+    if (v < 0.05) Fail("{}: script durations of moving phases must be >= 0.05 s", s.file());
+  }
+
+  const Config d = section.Section("goals", true);
+  o.goals.push = ReadPairs(d.Section("push", true), "distance", "angle_deg", o.goals.push);
+  o.goals.kick = ReadPairs(d.Section("kick", true), "distance", "angle_deg", o.goals.kick);
+  o.goals.pick_place =
+      ReadPairs(d.Section("pick_place", true), "distance", "angle_deg", o.goals.pick_place);
+  o.goals.handoff = ReadPairs(d.Section("handoff", true), "height", "distance", o.goals.handoff);
+
+  section.CheckNoUnknownKeys();
+  return o;
+}
+
+SeedOptions SeedOptions::Load(const std::string& path) {
+  return FromConfig(Config::Load(path.empty() ? ConfigPath("seeds/default.yaml").string() : path));
+}
+
+}  // namespace dart::seeds

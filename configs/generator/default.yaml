@@ -1,0 +1,44 @@
+# The motion generator (dart generator train / dart generate); docs/generator.md describes the
+# model. Every key is optional: the values below are the defaults in
+# common/generator/include/dart/generator/options.h.
+
+# Where the network runs: cpu | cuda | auto (cuda when this libtorch has a CUDA device). Chosen
+# once, when the generator is built or loaded.
+device: cpu
+
+window:
+  history: 10    # h: history frames each segment is conditioned on (its last one is t0)
+  horizon: 40    # H: frames each segment predicts (50 fps: 0.8 s)
+
+model:
+  architecture: dual   # dual: dual-branch DiT1D (global + local stream) | flat: single stream
+  width: 128           # token width (d_model); a multiple of heads
+  heads: 4             # attention heads
+  global_layers: 3     # dual: global-stream blocks (self-attention, MLP; AdaLN on time, goal, history)
+  local_layers: 3      # dual: local-stream blocks (self-attention, cross-attention to the global stream, MLP)
+  flat_layers: 6       # flat: blocks of the single stream
+  mlp_ratio: 4.0       # MLP hidden width / token width
+  dropout: 0.0         # dropout on the attention and MLP branches during training
+
+diffusion:
+  train_steps: 1000    # noise levels of the cosine schedule
+  ddim_steps: 10       # deterministic DDIM steps at inference (the paper: 10)
+  unmask_prob: 0.5     # structured partial unmasking: share of training windows partially revealed
+  unmask_fraction: 0.3 # in such a window, share of future (frame, group) tokens noised less
+  goal_drop_prob: 0.1  # classifier-free guidance: share of training windows without the goal
+  guidance: 2.0        # CFG weight w: x0 = x0_uncond + w (x0_cond - x0_uncond); 0 = unconditional
+
+train:
+  steps: 20000         # optimiser steps
+  batch: 64            # windows per step
+  lr: 0.0002           # AdamW learning rate
+  weight_decay: 0.0    # AdamW weight decay
+  ema: 0.99            # decay of the EMA weights used for sampling
+  window_stride: 4     # frames between the anchors of training windows
+  seed: 1              # weights, batches and training noise
+  log_every: 50        # one loss-curve point per this many steps (the mean over them)
+
+sample:
+  max_frames: 1500     # length limit of a generated clip (frames, start frames included)
+  goal_tolerance: 0.1  # stop once |achieved goal - goal| <= this (task units, e.g. m)
+  min_segments: 1      # segments generated before the goal test applies

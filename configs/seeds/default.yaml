@@ -1,0 +1,72 @@
+# Seed demonstrations (`dart seeds make`, common/seeds, docs/seeds.md): the keyframe scripts'
+# parameters. Every key is optional; the values here are the defaults in the code.
+fps: 50                 # frames per second of the seed clips
+filter: true            # run the dynamics filter (common/filter) over the IK clip
+filter_config: ""       # filter options file; "" = configs/filter/default.yaml
+goal_tolerance: 0.03    # m: the clip's achieved goal (task metric) must be this close to the goal
+goal_iterations: 5      # hand-off: IK re-solves that correct the presenting distance
+
+gait:                   # footsteps + ZMP preview control (common/balance) for the CoM
+  step_length: 0.2      # m, largest advance of the gait centre per step (swing sole ahead of stance)
+  step_width: 0.0       # m, lateral distance between the soles; 0 = as in the model's default pose
+  double_support: 0.2   # s, the ZMP moves from one sole to the next
+  single_support: 0.5   # s, one foot swings
+  swing_height: 0.05    # m, swing-sole clearance (half-sine profile)
+  weight_shift: 0.4     # s, ZMP from the middle of the feet to the first stance sole and back
+  preview_time: 1.6     # s, preview window of the preview controller
+
+ik:                     # whole-body IK per frame (common/kinematics): weights and tolerances
+  max_iterations: 200
+  foot_weight: 1000.0   # soles: position and orientation (flat, at the heading)
+  foot_position_tolerance: 0.002      # m
+  foot_orientation_tolerance: 0.01    # rad
+  com_weight: 100.0     # CoM x-y (preview control)
+  com_tolerance: 0.005  # m
+  com_height_weight: 1.0       # CoM height (the crouch): a preference
+  com_height_tolerance: 0.3    # m
+  hand_weight: 10.0     # palms on the box faces
+  hand_tolerance: 0.02  # m, palm to its target on the box
+  free_hand_weight: 0.3 # palms away from the box, towards their default place
+  free_hand_tolerance: 0.25  # m
+  pelvis_weight: 0.1    # pelvis upright at the heading
+  palm_orientation_weight: 0.0   # palms towards their default orientation (0 = none)
+  posture_weight: 0.02  # pull towards the previous frame's solution (continuity, one IK branch)
+  default_pull: 0.05    # ... moved this fraction towards the default pose (no drift)
+
+body:                   # robot and box geometry of the scripts
+  crouch: 0.16          # m, CoM lowered to reach the box on the floor (pick-and-place, hand-off)
+  push_crouch: 0.12     # m, CoM lowered while pushing
+  grasp_height: 0.28    # m above the floor: palms on the side faces at this height
+  push_height: 0.28     # m above the floor: palms on the rear face at this height
+  push_spread: 0.09     # m, palms this far left / right of the rear face's centre
+  hand_offset: 0.0      # m, palm site outside the face (0: on it; the hand geom centre lies ~1.5 cm further)
+  reach: 0.5            # m, gait centre (mid-feet) to box centre with the hands on the box
+  carry_height: 0.75    # m, box centre height while carried (pick-and-place)
+  carry_reach: 0.36     # m, gait centre to box centre while carried
+  lean: 0.04            # m, ZMP reference moved towards the toes while reaching low / pushing
+
+script:                 # phase durations (s) and distances (m)
+  stand: 0.5            # s, still at the start
+  approach: 0.4         # m walked to the box before reaching (0 = none)
+  reach: 1.2            # s, crouch, palms to the box
+  grip: 0.3             # s, palms held on the box before it moves
+  lift: 1.2             # s, box from the floor to the carry / presenting pose
+  lower: 1.2            # s, box back down to the floor
+  release: 0.8          # s, palms off the box, stand up
+  settle: 1.0           # s, still at the end
+  present_hold: 1.0     # s, hand-off: box held at the goal until the end
+  kick_back: 0.5        # s, kicking (right) foot swings back
+  kick_strike: 0.3      # s, foot forward to the box's rear face
+  kick_return: 0.6      # s, foot back to its place
+  kick_backswing: 0.15  # m, how far back the foot swings
+  kick_height: 0.06     # m, sole height at the strike
+  kick_slide: 1.2       # s, the box slides to the goal (constant deceleration) after the strike
+  kick_standoff: 0.06   # m, toe to the box's rear face in the kicking stance
+  kick_foot_yaw: 1.3    # rad, the kicking sole turns toes-out (side-foot kick: its inner side hits)
+  kick_depth: 0.02      # m, the strike key lies this far inside the rear face (box starts on contact)
+
+goals:                  # the default seed goals of `dart seeds make` without --goal
+  push:       {distance: [1.0, 1.33, 1.67, 2.0], angle_deg: [20, -30, 10, -15]}  # from seed.origin
+  kick:       {distance: [1.0, 1.33, 1.67, 2.0], angle_deg: [20, -30, 10, -15]}
+  pick_place: {distance: [1.0, 1.33, 1.67, 2.0], angle_deg: [20, -30, 10, -15]}  # start heading
+  handoff:    {height: [0.95, 1.05], distance: [0.35, 0.4]}   # m, m

@@ -1,0 +1,59 @@
+// Table II metrics on the shared demo itself (it reaches its own goal, carries the box in its
+// hands) and on a clip that never lifts the box.
+#include "dart/generator/ablation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dart/motion/clip_io.h"
+#include "dart/motion/forward_kinematics.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/test_support/expect_error.h"
+#include "dart/test_support/shared_data.h"
+
+namespace dart::generator {
+namespace {
+
+TEST(GeneratorAblation, DemoScoresAsACleanCarry) {
+  motion::Clip demo = motion::ReadClip(test_support::DemoNpz());
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  motion::ComputeForwardKinematics(robot.model(), demo);
+  const auto task = tasks::LoadTask("pick_place");
+  const Eigen::VectorXd goal = task->AchievedGoal(demo);
+  const ClipMetrics m = ScoreGeneratedClip(*task, goal, demo);
+  std::printf("demo: path %.2f m, straightness %.2f, hand-object %.3f m over %d airborne frames\n",
+              m.path_length, m.straightness, m.hand_object, m.airborne_frames);
+  EXPECT_NEAR(m.goal_error, 0.0, 1e-12);
+  EXPECT_TRUE(m.success);
+  EXPECT_GT(m.path_length, 1.0);  // the box travels from (0.68, 0.49) to (0.30, -0.90)
+  EXPECT_GT(m.straightness, 0.3);
+  EXPECT_LE(m.straightness, 1.0);
+  EXPECT_GT(m.airborne_frames, 50);
+  EXPECT_LT(m.hand_object, 0.4);  // hands at the sides of a 0.47 m box
+
+  // 0.5 m off in x: no success; the summary averages.
+  const Eigen::VectorXd off = goal + Eigen::Vector2d(0.5, 0.0);
+  const ClipMetrics miss = ScoreGeneratedClip(*task, off, demo);
+  EXPECT_NEAR(miss.goal_error, 0.5, 1e-9);
+  EXPECT_FALSE(miss.success);
+  const MetricsSummary s = Summarise({m, miss});
+  EXPECT_EQ(s.clips, 2);
+  EXPECT_DOUBLE_EQ(s.success, 0.5);
+  EXPECT_NEAR(s.goal_error, 0.25, 1e-9);
+
+  // A box that stays on the floor is never airborne.
+  motion::Clip still = motion::SliceFrames(demo, 0, 20);
+  for (int t = 0; t < still.frames(); ++t) still.object_pos.row(t) = demo.object_pos.row(0);
+  EXPECT_TRUE(std::isnan(ScoreGeneratedClip(*task, goal, still).hand_object));
+
+  motion::Clip bare = motion::SliceFrames(demo, 0, 20);
+  bare.body_pos_w.resize(20, 0);
+  bare.body_quat_w.resize(20, 0);
+  bare.body_names.clear();
+  test_support::ExpectError([&] { ScoreGeneratedClip(*task, goal, bare); }, {"forward kinematics"});
+}
+
+}  // namespace
+}  // namespace dart::generator

@@ -1,0 +1,282 @@
+// The generator on the shared pick-and-place demo: network shapes, an overfit run, DDIM
+// determinism, exact history inpainting, guidance weight 0 = the unconditional model, the
+// checkpoint round trip, stitched generation and the cross-attention map. Tiny models, few steps.
+#include "dart/generator/generator.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "dart/motion/clip_io.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/test_support/expect_error.h"
+#include "dart/test_support/shared_data.h"
+
+namespace dart::generator {
+namespace {
+
+using test_support::ExpectError;
+
+// A temporary folder removed when the test ends.
+class ScopedDir {
+ public:
+  explicit ScopedDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("dart_generator_" + std::to_string(getpid()) + "_" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScopedDir() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+GeneratorOptions TinyOptions(Architecture arch = Architecture::kDual) {
+  GeneratorOptions o;
+  o.history = 4;
+  o.horizon = 8;
+  o.model.architecture = arch;
+  o.model.width = 32;
+  o.model.heads = 2;
+  o.model.global_layers = 1;
+  o.model.local_layers = 1;
+  o.model.flat_layers = 2;
+  o.model.mlp_ratio = 2.0;
+  o.diffusion.train_steps = 100;
+  o.diffusion.guidance = 1.5;
+  o.train.batch = 16;
+  o.train.lr = 2e-3;
+  o.train.ema = 0.9;
+  o.train.window_stride = 4;
+  o.train.log_every = 25;
+  o.sample.max_frames = 41;
+  return o;
+}
+
+const motion::Clip& Demo() {
+  static const motion::Clip demo = motion::ReadClip(test_support::DemoNpz());
+  return demo;
+}
+const tasks::Task& PickPlace() {
+  static const std::unique_ptr<tasks::Task> task = tasks::LoadTask("pick_place");
+  return *task;
+}
+motion::FrameFeatures Codec(bool with_object = true) {
+  static const robot::RobotModel model = robot::RobotModel::Load();
+  return motion::FrameFeatures::FromJointTable(model.joints(), with_object);
+}
+// The first `frames` frames of the demo (the reach towards the box).
+motion::Clip DemoPart(int frames) { return motion::SliceFrames(Demo(), 0, frames); }
+
+// The future rows' RMS error in normalised units.
+double NormalisedError(const Generator& gen, const motion::RowMatrix& a,
+                       const motion::RowMatrix& b) {
+  const int h = gen.options().history;
+  const Eigen::ArrayXXd d = (a.bottomRows(a.rows() - h) - b.bottomRows(b.rows() - h)).array();
+  const Eigen::ArrayXd s = gen.feature_std().array();
+  double sum = 0.0;
+  for (int r = 0; r < d.rows(); ++r) sum += (d.row(r).transpose() / s).square().sum();
+  return std::sqrt(sum / static_cast<double>(d.size()));
+}
+
+// One generator trained briefly, shared by the sampling tests.
+class TrainedGenerator : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    GeneratorOptions o = TinyOptions();
+    o.train.steps = 150;
+    gen_ = new Generator(o, Codec(), PickPlace());
+    gen_->Train({DemoPart(120)}, PickPlace());
+    window_ = motion::SegmentClip(DemoPart(120), gen_->codec(), o.TrainWindows())[5];
+    cond_ = WindowCondition(PickPlace(), PickPlace().AchievedGoal(DemoPart(120)), DemoPart(120),
+                            window_.anchor_frame);
+  }
+  static void TearDownTestSuite() {
+    delete gen_;
+    gen_ = nullptr;
+  }
+  static motion::RowMatrix History() { return window_.features.topRows(gen_->options().history); }
+
+  static Generator* gen_;
+  static motion::Window window_;
+  static Eigen::VectorXd cond_;
+};
+Generator* TrainedGenerator::gen_ = nullptr;
+motion::Window TrainedGenerator::window_;
+Eigen::VectorXd TrainedGenerator::cond_;
+
+TEST(Generator, DenoiserShapesForBothArchitectures) {
+  for (Architecture arch : {Architecture::kDual, Architecture::kFlat}) {
+    for (bool with_object : {true, false}) {
+      const std::unique_ptr<tasks::Task> task =
+          tasks::LoadTask(with_object ? "pick_place" : "none");
+      const Generator gen(TinyOptions(arch), Codec(with_object), *task);
+      const int rows = 12, dim = with_object ? 48 : 39, groups = with_object ? 7 : 5;
+      const Eigen::MatrixXf x = Eigen::MatrixXf::Random(rows, dim);
+      Eigen::MatrixXi level = Eigen::MatrixXi::Constant(rows, groups, 60);
+      level.topRows(4).setZero();
+      const Eigen::VectorXd cond = Eigen::VectorXd::Zero(2 * task->dims() + 4);
+      const Eigen::MatrixXf out = gen.Denoise(x, level, cond, false, false);
+      EXPECT_EQ(out.rows(), rows);
+      EXPECT_EQ(out.cols(), dim);
+      EXPECT_TRUE(out.allFinite());
+      EXPECT_GT(gen.parameter_count(), 1000);
+      ExpectError([&] { gen.Denoise(x.topRows(5), level, cond, false, false); }, {"Denoise"});
+      ExpectError([&] { gen.Denoise(x, level, Eigen::VectorXd::Zero(3), false, false); },
+                  {"condition has 3"});
+      const motion::RowMatrix hist = motion::RowMatrix::Zero(4, dim);
+      EXPECT_EQ(gen.SampleWindow(hist, cond, 1).rows(), rows);
+      ExpectError([&] { gen.SampleWindow(motion::RowMatrix::Zero(3, dim), cond, 1); },
+                  {"history must be [4"});
+    }
+  }
+  // The codec must match the task's box.
+  ExpectError([] { Generator gen(TinyOptions(), Codec(false), PickPlace()); }, {"box"});
+}
+
+TEST(Generator, OverfitsOneClipAndSamplesNearIt) {
+  GeneratorOptions o = TinyOptions();
+  o.train.steps = 600;
+  o.train.window_stride = 8;
+  o.diffusion.goal_drop_prob = 0.0;
+  const motion::Clip clip = DemoPart(80);
+  Generator gen(o, Codec(), PickPlace());
+  const std::vector<motion::Window> windows =
+      motion::SegmentClip(clip, gen.codec(), o.TrainWindows());
+  const Eigen::VectorXd goal = PickPlace().AchievedGoal(clip);
+  const TrainReport report = gen.Train({clip}, PickPlace());
+  std::printf("overfit: %d windows, %d steps, loss %.4f -> %.4f (x%.1f) in %.1f s, %.0f tokens/s\n",
+              report.windows, o.train.steps, report.first_loss, report.last_loss,
+              report.first_loss / report.last_loss, report.seconds,
+              static_cast<double>(report.tokens) / report.seconds);
+  EXPECT_GT(report.first_loss / report.last_loss, 5.0);
+  // A sample from a training window's history and condition lands on that window's future;
+  // the baseline is the dataset mean (what an untrained, zero-initialised model predicts).
+  double worst = 0.0, mean = 0.0, baseline = 0.0;
+  for (int k : {1, 4, 7}) {
+    const motion::Window& w = windows[k];
+    const Eigen::VectorXd cond = WindowCondition(PickPlace(), goal, clip, w.anchor_frame);
+    const motion::RowMatrix s = gen.SampleWindow(w.features.topRows(o.history), cond, 11 + k);
+    const double err = NormalisedError(gen, s, w.features);
+    motion::RowMatrix avg = w.features;
+    avg.rowwise() = gen.feature_mean().transpose();
+    baseline += NormalisedError(gen, avg, w.features) / 3;
+    worst = std::max(worst, err);
+    mean += err / 3;
+  }
+  std::printf(
+      "overfit: sample vs training window, normalised RMS error mean %.3f worst %.3f "
+      "(dataset mean: %.3f)\n",
+      mean, worst, baseline);
+  EXPECT_LT(worst, 0.2);
+  EXPECT_LT(worst, 0.25 * baseline);
+}
+
+TEST_F(TrainedGenerator, DdimIsDeterministicForASeed) {
+  const motion::RowMatrix a = gen_->SampleWindow(History(), cond_, 42);
+  const motion::RowMatrix b = gen_->SampleWindow(History(), cond_, 42);
+  const motion::RowMatrix c = gen_->SampleWindow(History(), cond_, 43);
+  EXPECT_EQ(a, b);
+  EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST_F(TrainedGenerator, InpaintedHistoryEqualsTheGivenHistory) {
+  const motion::RowMatrix hist = History();
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    const motion::RowMatrix s = gen_->SampleWindow(hist, cond_, seed);
+    EXPECT_EQ(s.topRows(hist.rows()), hist);  // exactly, not approximately
+    EXPECT_TRUE(s.allFinite());
+  }
+}
+
+TEST_F(TrainedGenerator, GuidanceZeroIsTheUnconditionalModel) {
+  const motion::RowMatrix w0 = gen_->SampleWindow(History(), cond_, 5, 0.0);
+  const motion::RowMatrix u = gen_->SampleWindow(History(), cond_, 5, 1.0, /*unconditional=*/true);
+  EXPECT_LT((w0 - u).cwiseAbs().maxCoeff(), 1e-5);
+  // and the goal matters once guided
+  const motion::RowMatrix w3 = gen_->SampleWindow(History(), cond_, 5, 3.0);
+  EXPECT_GT((w3 - u).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST_F(TrainedGenerator, CheckpointRoundTripReproducesSamples) {
+  const ScopedDir dir("ckpt");
+  const auto path = dir.path() / "gen.pt";
+  gen_->Save(path);
+  const Generator back = Generator::Load(path);
+  EXPECT_EQ(back.options().ToYaml(), gen_->options().ToYaml());
+  EXPECT_EQ(back.trained_steps(), gen_->trained_steps());
+  EXPECT_EQ(back.task_name(), "pick_place");
+  EXPECT_EQ(back.feature_mean(), gen_->feature_mean());
+  EXPECT_EQ(back.codec().default_q(), gen_->codec().default_q());
+  ASSERT_EQ(back.start_frames().size(), 1u);
+  EXPECT_EQ(back.start_frames()[0].root_pos, gen_->start_frames()[0].root_pos);
+  EXPECT_EQ(back.SampleWindow(History(), cond_, 9), gen_->SampleWindow(History(), cond_, 9));
+  const Eigen::VectorXd goal(Eigen::Vector2d(0.3, -0.2));
+  EXPECT_EQ(back.Generate(PickPlace(), goal, DemoPart(1), 4).root_pos,
+            gen_->Generate(PickPlace(), goal, DemoPart(1), 4).root_pos);
+  ExpectError([&] { Generator::Load(dir.path() / "missing.pt"); }, {"does not exist"});
+  {
+    std::FILE* f = std::fopen((dir.path() / "junk.pt").c_str(), "w");
+    std::fputs("not a checkpoint", f);
+    std::fclose(f);
+  }
+  ExpectError([&] { Generator::Load(dir.path() / "junk.pt"); }, {"not a generator checkpoint"});
+}
+
+TEST_F(TrainedGenerator, GeneratesAStitchedClipFromAStartFrame) {
+  const Eigen::VectorXd goal(Eigen::Vector2d(0.5, 0.0));
+  motion::Clip clip = gen_->Generate(PickPlace(), goal, DemoPart(1), 3);
+  // 1 start frame + whole segments of 8 until the 41-frame limit.
+  EXPECT_EQ(clip.frames(), 41);
+  EXPECT_EQ(clip.root_pos.row(0), Demo().root_pos.row(0));
+  EXPECT_EQ(clip.joint_pos.row(0), Demo().joint_pos.row(0));
+  ASSERT_TRUE(clip.has_object());
+  EXPECT_EQ(clip.metadata.at("task"), "pick_place");
+  EXPECT_EQ(clip.metadata.at("generator_segments"), "5");
+  EXPECT_NO_THROW(motion::ValidateClip(clip, "generated"));
+  double max_step = 0.0;
+  for (int t = 1; t < clip.frames(); ++t) {
+    max_step = std::max(max_step, (clip.RootPos(t) - clip.RootPos(t - 1)).norm());
+  }
+  std::printf("generated: %d frames, largest root step %.3f m/frame\n", clip.frames(), max_step);
+  EXPECT_LT(max_step, 0.2);
+  const ScopedDir dir("gen");
+  motion::WriteClipNpz(clip, dir.path() / "g.npz");
+  const motion::Clip back = motion::ReadClip(dir.path() / "g.npz");
+  EXPECT_EQ(back.frames(), clip.frames());
+  EXPECT_TRUE(back.has_object());
+  // A start clip of at least h frames is continued.
+  const motion::Clip cont = gen_->Generate(PickPlace(), goal, DemoPart(6), 3);
+  EXPECT_EQ(cont.root_pos.topRows(6), DemoPart(6).root_pos);
+  ExpectError([&] { gen_->Generate(PickPlace(), Eigen::VectorXd::Zero(3), DemoPart(1), 1); },
+              {"goal dims"});
+}
+
+TEST_F(TrainedGenerator, CrossAttentionRowsAreDistributions) {
+  const Eigen::MatrixXd a = gen_->GroupCrossAttention(window_.features, cond_);
+  ASSERT_EQ(a.rows(), 2);  // joints, root_tilt6d
+  ASSERT_EQ(a.cols(), 5);  // root_xy, root_height, root_yaw, object_pos, object_rot6d
+  for (int r = 0; r < a.rows(); ++r) EXPECT_NEAR(a.row(r).sum(), 1.0, 1e-5);
+  EXPECT_GE(a.minCoeff(), 0.0);
+}
+
+TEST(Generator, FlatVariantTrains) {
+  GeneratorOptions o = TinyOptions(Architecture::kFlat);
+  o.train.steps = 150;
+  Generator gen(o, Codec(), PickPlace());
+  const TrainReport r = gen.Train({DemoPart(80)}, PickPlace());
+  std::printf("flat: loss %.4f -> %.4f\n", r.first_loss, r.last_loss);
+  EXPECT_LT(r.last_loss, 0.5 * r.first_loss);
+  ExpectError(
+      [&] { gen.GroupCrossAttention(motion::RowMatrix::Zero(12, 48), Eigen::VectorXd::Zero(8)); },
+      {"dual"});
+}
+
+}  // namespace
+}  // namespace dart::generator

@@ -1,0 +1,121 @@
+// Seed demonstrations: seeds are deterministic, the kick's foot meets the box; bad goals,
+// unreachable keyframes and non-converging IK fail with errors that name the keyframe and the
+// residual (default_seeds_test.cc checks every default seed).
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "dart/core/config.h"
+#include "dart/core/error.h"
+#include "dart/motion/clip_io.h"
+#include "dart/robot/robot_model.h"
+#include "dart/seeds/seed_check.h"
+#include "dart/seeds/seed_maker.h"
+#include "dart/tasks/task_registry.h"
+
+namespace dart::seeds {
+namespace {
+
+SeedOptions OptionsWith(const std::string& yaml) {
+  return SeedOptions::FromConfig(Config::Parse(yaml, "<test>"));
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const robot::RobotModel& Robot() {
+  static const robot::RobotModel robot = robot::RobotModel::Load();
+  return robot;
+}
+
+TEST(Seeds, AreDeterministic) {
+  const auto task = tasks::LoadTask("kick");
+  const SeedOptions options = SeedOptions::Load();
+  const Eigen::Vector2d goal(1.9, 0.3);
+  const Seed a = MakeSeed(*task, goal, Robot(), options);
+  const Seed b = MakeSeed(*task, goal, Robot(), options);
+  EXPECT_EQ(a.clip.joint_pos, b.clip.joint_pos);
+  EXPECT_EQ(a.clip.root_pos, b.clip.root_pos);
+  EXPECT_EQ(a.clip.object_pos, b.clip.object_pos);
+}
+
+TEST(Seeds, KickStrikesTheBoxWithAFoot) {
+  const auto task = tasks::LoadTask("kick");
+  const Seed s = MakeSeed(*task, Eigen::Vector2d(1.6, -0.4), Robot(), SeedOptions::Load());
+  // The task's expected contacts (derived from the poses) see a foot at the box.
+  const tasks::ContactSchedule contacts = task->ExpectedContacts(s.clip);
+  EXPECT_GT(contacts.expected.sum(), 0.0);
+  // The box is still before the strike and at rest at the end.
+  const int last = s.clip.frames() - 1;
+  EXPECT_LT((s.clip.ObjectPos(last) - s.clip.ObjectPos(last - 5)).norm(), 1e-6);
+  EXPECT_LT((s.clip.ObjectPos(10) - s.clip.ObjectPos(0)).norm(), 1e-9);
+}
+
+TEST(Seeds, GoalOutsideTheSeedRangeIsAnError) {
+  const auto push = tasks::LoadTask("push");
+  const SeedOptions options = SeedOptions::Load();
+  const std::string far =
+      ErrorOf([&] { MakeSeed(*push, Eigen::Vector2d(2.5, 1.0), Robot(), options); });
+  EXPECT_NE(far.find("outside the seed distance range"), std::string::npos) << far;
+  const std::string near =
+      ErrorOf([&] { MakeSeed(*push, Eigen::Vector2d(0.9, 0.0), Robot(), options); });
+  EXPECT_NE(near.find("0.400 m from the seed origin"), std::string::npos) << near;
+  const auto handoff = tasks::LoadTask("handoff");
+  const std::string high =
+      ErrorOf([&] { MakeSeed(*handoff, Eigen::Vector2d(1.25, 0.4), Robot(), options); });
+  EXPECT_NE(high.find("seed goal height = 1.25 is outside the seed range"), std::string::npos)
+      << high;
+  const std::string dims =
+      ErrorOf([&] { MakeSeed(*push, Eigen::Vector3d(1, 0, 0), Robot(), options); });
+  EXPECT_NE(dims.find("a goal has 2 values"), std::string::npos) << dims;
+}
+
+TEST(Seeds, UnreachableKeyframeNamesTheKeyframeAndTheResidual) {
+  // Palms 1.6 m above the floor on a box lying on it: the keyframes with the palms on the box
+  // cannot be solved; the worst one (the carry) is named with its residuals.
+  const auto task = tasks::LoadTask("pick_place");
+  const SeedOptions options = OptionsWith("body: {grasp_height: 1.6}\n");
+  const std::string e =
+      ErrorOf([&] { MakeSeed(*task, Eigen::Vector2d(1.2, 0.2), Robot(), options); });
+  EXPECT_NE(e.find("keyframe 'carry'"), std::string::npos) << e;
+  EXPECT_NE(e.find("is not reachable"), std::string::npos) << e;
+  EXPECT_NE(e.find("left_palm position"), std::string::npos) << e;
+  EXPECT_NE(e.find("(tolerance 0.02)"), std::string::npos) << e;
+}
+
+TEST(Seeds, NonConvergingIkIsAnError) {
+  const auto task = tasks::LoadTask("push");
+  const SeedOptions options = OptionsWith("ik: {max_iterations: 1}\n");
+  const std::string e =
+      ErrorOf([&] { MakeSeed(*task, Eigen::Vector2d(1.6, 0.0), Robot(), options); });
+  EXPECT_NE(e.find("keyframe '"), std::string::npos) << e;
+  EXPECT_NE(e.find("IK did not converge after 1 iterations"), std::string::npos) << e;
+}
+
+TEST(Seeds, OptionsRejectUnknownKeysAndBadValues) {
+  const std::string unknown = ErrorOf([] { OptionsWith("gait: {step_lenght: 0.2}\n"); });
+  EXPECT_NE(unknown.find("step_lenght"), std::string::npos) << unknown;
+  const std::string bad = ErrorOf([] { OptionsWith("gait: {step_length: 2.0}\n"); });
+  EXPECT_NE(bad.find("step_length"), std::string::npos) << bad;
+  const std::string lists =
+      ErrorOf([] { OptionsWith("goals: {push: {distance: [1.0, 1.5], angle_deg: [0]}}\n"); });
+  EXPECT_NE(lists.find("same length"), std::string::npos) << lists;
+}
+
+TEST(Seeds, UnknownTaskIsAnError) {
+  const auto task = tasks::LoadTask("none");
+  const std::string e =
+      ErrorOf([&] { MakeSeed(*task, Eigen::Vector2d(1.0, 0.0), Robot(), SeedOptions::Load()); });
+  EXPECT_NE(e.find("has no seed script"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace dart::seeds
