@@ -2,7 +2,9 @@
 //   1. validates the pipeline configuration (configs/pipeline/default.yaml unless --config),
 //   2. loads the robot model and checks it against the Unitree URDF from shared/,
 //   3. imports the seed demonstrations into runs/<name>/seeds/ (50 fps, forward kinematics) and
-//      scores their feasibility without simulation (report/feasibility_<seed>.json),
+//      scores their feasibility without simulation (report/feasibility_<seed>.json); authors the
+//      kinematic seed sets of the configured tasks (dart seeds make) on first use into
+//      runs/<name>/seeds/<task>_NN.npz and checks them (report/seeds_check.json),
 //   4. evaluates every seed in physics with the configured tracker (rollout, every fitness term,
 //      achieved goal) into runs/<name>/rollouts/ and report/eval_<seed>.json, with a picture of
 //      reference and rollout side by side (report/eval_<seed>.png),
@@ -12,6 +14,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +40,8 @@
 #include "dart/render/render_file.h"
 #include "dart/robot/robot_model.h"
 #include "dart/robot/urdf_compare.h"
+#include "dart/seeds/seed_check.h"
+#include "dart/seeds/seed_maker.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
@@ -59,6 +64,8 @@ struct RunSpec {
   std::string model;
   std::string check_urdf;
   std::vector<SeedSpec> seeds;
+  std::vector<std::string> authored_tasks;  // seed sets made by dart::seeds
+  std::string seeds_config;
   std::string tracker;
   std::string fitness_config;
   int domain = 0;
@@ -99,6 +106,16 @@ RunSpec ReadSpec(const Config& cfg) {
     }
     spec.seeds.push_back(seed);
   }
+  const Config authored = cfg.Section("authored_seeds", /*optional=*/true);
+  if (authored.Has("tasks")) spec.authored_tasks = authored.GetStrings("tasks");
+  for (const std::string& task : spec.authored_tasks) {
+    const auto& names = seeds::SeedTaskNames();
+    if (std::find(names.begin(), names.end(), task) == names.end()) {
+      Fail("{}: authored_seeds.tasks: '{}' has no seed script (expected one of {})", cfg.file(),
+           task, fmt::join(names, ", "));
+    }
+  }
+  spec.seeds_config = authored.GetString("config", "seeds/default.yaml");
   const Config dds = cfg.Section("dds");
   spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
   if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
@@ -181,6 +198,62 @@ json ImportSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs::
         100 * feasible.summary.ZmpOutsideFraction(), target.string());
     out.push_back(item);
   }
+  return out;
+}
+
+// The authored seed sets: made on first use (a task whose manifest seeds/<task>_seeds.json exists
+// is reused), then checked (report/seeds_check.json). Each joins the evaluated seeds.
+json AuthorSeeds(RunSpec& spec, const robot::RobotModel& model, const fs::path& seeds_dir) {
+  json out = json::array();
+  if (spec.authored_tasks.empty()) return out;
+  const seeds::SeedOptions options =
+      seeds::SeedOptions::Load(ConfigPath(spec.seeds_config).string());
+  json checks = json::array();
+  const seeds::SeedThresholds limits;
+  for (const std::string& task_name : spec.authored_tasks) {
+    const auto task = tasks::LoadTask(task_name);
+    // The set is reused only when its manifest exists: it is written after the last clip.
+    const fs::path manifest = seeds_dir / (task_name + "_seeds.json");
+    std::vector<fs::path> files;
+    if (fs::exists(manifest)) {
+      std::ifstream in(manifest);
+      for (const auto& f : json::parse(in).at("files")) files.emplace_back(f.get<std::string>());
+      spdlog::info("seeds: {} seed set reused ({} clips, {})", task_name, files.size(),
+                   manifest.string());
+    } else {
+      spdlog::info("seeds: authoring the {} seed set (dart seeds make, {})", task_name,
+                   spec.seeds_config);
+      const std::vector<seeds::Seed> made = seeds::MakeDefaultSeeds(task_name, options);
+      files = seeds::WriteSeeds(made, seeds_dir);
+      json list = json::array(), goals = json::array();
+      for (size_t i = 0; i < made.size(); ++i) {
+        list.push_back(files[i].string());
+        goals.push_back(
+            std::vector<double>(made[i].goal.data(), made[i].goal.data() + made[i].goal.size()));
+      }
+      WriteJson(manifest, {{"task", task_name}, {"files", list}, {"goals", goals}});
+    }
+    for (const fs::path& f : files) {
+      const motion::Clip clip = motion::ReadClip(f);
+      const seeds::SeedCheck check = seeds::CheckSeedClip(clip, *task, model, f.string());
+      const std::string failures = check.Failures(limits);
+      if (!failures.empty()) spdlog::warn("seeds: {} exceeds: {}", f.string(), failures);
+      checks.push_back(check.ToJson(limits));
+      SeedSpec seed;
+      seed.name = f.stem().string();
+      seed.file = f.string();
+      seed.task = task_name;
+      spec.seeds.push_back(seed);
+      out.push_back({{"name", seed.name},
+                     {"task", task_name},
+                     {"file", f.string()},
+                     {"frames", clip.frames()},
+                     {"duration_s", clip.duration()},
+                     {"checks_passed", failures.empty()},
+                     {"failures", failures}});
+    }
+  }
+  WriteJson(seeds_dir.parent_path() / "report" / "seeds_check.json", checks);
   return out;
 }
 
@@ -275,7 +348,7 @@ void AddRunCommand(CLI::App& app) {
         args->config.empty() ? ConfigPath("pipeline/default.yaml").string() : args->config;
     Config cfg = Config::Load(file);
     for (const auto& o : args->overrides) cfg.ApplyOverride(o);
-    const RunSpec spec = ReadSpec(cfg);
+    RunSpec spec = ReadSpec(cfg);
 
     const fs::path run_dir = spec.dir / spec.name;
     const fs::path report = run_dir / "report";
@@ -291,13 +364,15 @@ void AddRunCommand(CLI::App& app) {
     json metrics = {{"run", spec.name}, {"config", file}, {"build", BuildDescription()}};
     metrics["robot"] = CheckRobot(spec, model, report);
     metrics["seeds"] = ImportSeeds(spec, model, run_dir / "seeds");
+    metrics["authored_seeds"] = AuthorSeeds(spec, model, run_dir / "seeds");
     metrics["eval"] = EvaluateSeeds(spec, model, run_dir);
     metrics["dds"] = RunServices(spec, report);
     metrics["wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteJson(report / "metrics.json", metrics);
-    fmt::print("run '{}' done in {:.1f} s: {} seeds imported, report in {}\n", spec.name,
-               metrics["wall_s"].get<double>(), spec.seeds.size(), report.string());
+    fmt::print("run '{}' done in {:.1f} s: {} seeds imported, {} authored, report in {}\n",
+               spec.name, metrics["wall_s"].get<double>(), metrics["seeds"].size(),
+               metrics["authored_seeds"].size(), report.string());
   });
 }
 

@@ -22,6 +22,13 @@ seeds:
     start_s: 0.0
     end_s: 10.0
 
+# Kinematic seed demonstrations authored by dart::seeds (`dart seeds make`, docs/seeds.md): the
+# default set of each task is made on first use into runs/<name>/seeds/<task>_NN.npz, checked
+# (report/seeds_check.json) and evaluated like the imported seeds.
+authored_seeds:
+  tasks: [push, kick, handoff, pick_place]   # [] for none
+  config: seeds/default.yaml                 # under configs/
+
 # Every seed is tracked in MuJoCo and scored (runs/<name>/rollouts/, report/eval_<seed>.json).
 eval:
   tracker: wbc                      # a registered tracker: wbc (whole-body control), playback

@@ -24,9 +24,10 @@ TEST(DartRun, DefaultPipelineWritesEveryStage) {
   const fs::path dir = fs::temp_directory_path() / ("dart_run_e2e_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const int domain = static_cast<int>(getpid() % 90) + 30;
-  const std::string command = std::string(DART_BIN) + " run --set run.name=e2e --set run.dir=" +
-                              dir.string() + " --set dds.domain=" + std::to_string(domain) +
-                              " > " + (dir.string() + ".log") + " 2>&1";
+  const std::string command =
+      std::string(DART_BIN) + " run --set run.name=e2e --set run.dir=" + dir.string() +
+      " --set dds.domain=" + std::to_string(domain) + " --set 'authored_seeds.tasks=[kick]'" +
+      " > " + (dir.string() + ".log") + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir.string() << ".log";
 
   const fs::path run = dir / "e2e";
@@ -42,14 +43,25 @@ TEST(DartRun, DefaultPipelineWritesEveryStage) {
     EXPECT_GT(seed["frames"].get<int>(), 300);
     EXPECT_GT(seed["zmp_outside_fraction"].get<double>(), 0.0) << name;
   }
-  ASSERT_EQ(metrics["eval"].size(), 2u);
+  // The kick seed set was authored (4 clips), passed its checks and joined the evaluation.
+  ASSERT_EQ(metrics["authored_seeds"].size(), 4u);
+  for (const auto& seed : metrics["authored_seeds"]) {
+    EXPECT_EQ(seed["task"], "kick");
+    EXPECT_TRUE(seed["checks_passed"].get<bool>()) << seed["failures"];
+    EXPECT_TRUE(fs::exists(seed["file"].get<std::string>()));
+  }
+  EXPECT_TRUE(fs::exists(run / "seeds" / "kick_seeds.json"));
+  EXPECT_EQ(ReadJson(run / "report" / "seeds_check.json").size(), 4u);
+  ASSERT_EQ(metrics["eval"].size(), 6u);
   for (const auto& eval : metrics["eval"]) {
     const std::string name = eval["seed"];
     EXPECT_TRUE(fs::exists(run / "rollouts" / (name + ".npz"))) << name;
     EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
     const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
     EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
-    // Both seeds (the demo with the box, 10 s of the LAFAN1 walk) are tracked to the end.
+    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 0.0) << name;
+    if (name.rfind("kick_", 0) == 0) continue;
+    // Both imported seeds (the demo with the box, 10 s of the LAFAN1 walk) are tracked to the end.
     EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
     EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
   }
