@@ -18,6 +18,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -66,6 +67,7 @@ struct RunSpec {
   std::vector<SeedSpec> seeds;
   std::vector<std::string> authored_tasks;  // seed sets made by dart::seeds
   std::string seeds_config;
+  std::map<std::string, Config> authored_tracker_options;  // task -> tracker option overrides
   std::string tracker;
   std::string fitness_config;
   int domain = 0;
@@ -116,6 +118,19 @@ RunSpec ReadSpec(const Config& cfg) {
     }
   }
   spec.seeds_config = authored.GetString("config", "seeds/default.yaml");
+  // Tracker options per authored task (e.g. push: hand_forces: measured), checked now.
+  const Config per_task = authored.Section("tracker_options", /*optional=*/true);
+  for (const std::string& task : per_task.Keys()) {
+    const auto& names = seeds::SeedTaskNames();
+    if (std::find(names.begin(), names.end(), task) == names.end()) {
+      Fail(
+          "{}: authored_seeds.tracker_options: '{}' is not a task with a seed script (expected "
+          "one of {})",
+          cfg.file(), task, fmt::join(names, ", "));
+    }
+    spec.authored_tracker_options.emplace(task, per_task.Section(task));
+    tracking::MakeTracker(spec.tracker, spec.authored_tracker_options.at(task));
+  }
   const Config dds = cfg.Section("dds");
   spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
   if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
@@ -243,6 +258,10 @@ json AuthorSeeds(RunSpec& spec, const robot::RobotModel& model, const fs::path& 
       seed.name = f.stem().string();
       seed.file = f.string();
       seed.task = task_name;
+      if (auto it = spec.authored_tracker_options.find(task_name);
+          it != spec.authored_tracker_options.end()) {
+        seed.tracker_options = it->second;
+      }
       spec.seeds.push_back(seed);
       out.push_back({{"name", seed.name},
                      {"task", task_name},
@@ -290,6 +309,7 @@ json EvaluateSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs
     out.push_back({{"seed", seed.name},
                    {"fitness", report.fitness.fitness},
                    {"product", report.fitness.product},
+                   {"elite", report.fitness.elite},
                    {"completed", report.rollout.completed},
                    {"tracked_duration_s", report.rollout.tracked_duration},
                    {"reason", report.rollout.reason}});

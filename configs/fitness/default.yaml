@@ -8,6 +8,7 @@ sigma:
   leg_joints: 0.04     # rad, R_leg: the 12 leg joints
   object_pose: 1.0     # R_obj: e^2 = |dp|^2 (m^2) + object_orientation_weight * angle^2 (rad^2)
 object_orientation_weight: 1.0
+tau_f: 0.5             # elite threshold: a rollout joins the archive when fitness >= tau_f (no value in the paper)
 time_aggregation: mean_of_kernels   # mean_of_kernels | kernel_of_mean
 key_body_frame: root                # root | world
 forward_kinematics: missing         # missing | always

@@ -7,10 +7,10 @@ goal_tolerance: 0.03    # m: the clip's achieved goal (task metric) must be this
 goal_iterations: 5      # hand-off: IK re-solves that correct the presenting distance
 
 gait:                   # footsteps + ZMP preview control (common/balance) for the CoM
-  step_length: 0.2      # m, largest advance of the gait centre per step (swing sole ahead of stance)
+  step_length: 0.3      # m, largest advance of the gait centre per step (swing sole ahead of stance)
   step_width: 0.0       # m, lateral distance between the soles; 0 = as in the model's default pose
-  double_support: 0.2   # s, the ZMP moves from one sole to the next
-  single_support: 0.5   # s, one foot swings
+  double_support: 0.15  # s, the ZMP moves from one sole to the next
+  single_support: 0.4   # s, one foot swings
   swing_height: 0.05    # m, swing-sole clearance (half-sine profile)
   weight_shift: 0.4     # s, ZMP from the middle of the feet to the first stance sole and back
   preview_time: 1.6     # s, preview window of the preview controller
@@ -29,31 +29,36 @@ ik:                     # whole-body IK per frame (common/kinematics): weights a
   free_hand_weight: 0.3 # palms away from the box, towards their default place
   free_hand_tolerance: 0.25  # m
   pelvis_weight: 0.1    # pelvis upright at the heading
+  hinge_weight: 2.0     # pelvis towards the script's hinge pitch: the weight at the full hinge
   palm_orientation_weight: 0.0   # palms towards their default orientation (0 = none)
   posture_weight: 0.02  # pull towards the previous frame's solution (continuity, one IK branch)
   default_pull: 0.05    # ... moved this fraction towards the default pose (no drift)
 
 body:                   # robot and box geometry of the scripts
-  crouch: 0.16          # m, CoM lowered to reach the box on the floor (pick-and-place, hand-off)
-  push_crouch: 0.12     # m, CoM lowered while pushing
+  crouch: 0.10          # m, CoM lowered to reach the box on the floor (pick-and-place, hand-off)
+  push_crouch: 0.08     # m, CoM lowered while pushing
   grasp_height: 0.28    # m above the floor: palms on the side faces at this height
   push_height: 0.28     # m above the floor: palms on the rear face at this height
   push_spread: 0.09     # m, palms this far left / right of the rear face's centre
   hand_offset: 0.0      # m, palm site outside the face (0: on it; the hand geom centre lies ~1.5 cm further)
-  reach: 0.5            # m, gait centre (mid-feet) to box centre with the hands on the box
+  reach: 0.4            # m, gait centre (mid-feet) to box centre with the hands on the box
   carry_height: 0.75    # m, box centre height while carried (pick-and-place)
   carry_reach: 0.36     # m, gait centre to box centre while carried
   lean: 0.04            # m, ZMP reference moved towards the toes while reaching low / pushing
+  hinge: 1.0            # rad, pelvis pitched forward while reaching low (bending from the hips)
+  push_hinge: 0.8       # rad, pelvis pitched forward while pushing
+  pregrasp: 0.08        # m, palms this far outside the face half-way in / out (no cutting through the box)
 
 script:                 # phase durations (s) and distances (m)
-  stand: 0.5            # s, still at the start
-  approach: 0.4         # m walked to the box before reaching (0 = none)
-  reach: 1.2            # s, crouch, palms to the box
-  grip: 0.3             # s, palms held on the box before it moves
-  lift: 1.2             # s, box from the floor to the carry / presenting pose
-  lower: 1.2            # s, box back down to the floor
-  release: 0.8          # s, palms off the box, stand up
-  settle: 1.0           # s, still at the end
+  stand: 0.3            # s, still at the start
+  approach: 0.0         # m walked to the box before reaching (0 = none)
+  reach: 1.0            # s, crouch, palms to the box
+  grip: 0.2             # s, palms held on the box before it moves
+  lift: 1.0             # s, box from the floor to the carry / presenting pose
+  lower: 1.4            # s, box back down to the floor
+  release: 1.0          # s, palms off the box, stand up
+  push_release: 0.7     # s, push: palms off the rear face, stand up
+  settle: 0.5           # s, still at the end
   present_hold: 1.0     # s, hand-off: box held at the goal until the end
   kick_back: 0.5        # s, kicking (right) foot swings back
   kick_strike: 0.3      # s, foot forward to the box's rear face

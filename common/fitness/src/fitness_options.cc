@@ -51,6 +51,7 @@ FitnessOptions FitnessOptions::FromConfig(const Config& cfg) {
   o.sigma_leg_joints = sigma.GetDouble("leg_joints", o.sigma_leg_joints, positive);
   o.sigma_object_pose = sigma.GetDouble("object_pose", o.sigma_object_pose, positive);
 
+  o.tau_f = cfg.GetDouble("tau_f", o.tau_f, Range::Between(0, 1));
   o.object_orientation_weight =
       cfg.GetDouble("object_orientation_weight", o.object_orientation_weight, Range::AtLeast(0));
   o.time_aggregation = TimeAggregationFromString(cfg.GetEnum(

@@ -119,6 +119,8 @@ json ToJson(const FitnessResult& r) {
               {"product", r.product},
               {"gate", r.gate},
               {"gate_reason", r.gate_reason},
+              {"tau_f", r.tau_f},
+              {"elite", r.elite},
               {"frames_used", r.frames_used},
               {"reference_frames", r.reference_frames},
               {"fps", r.fps},
@@ -138,6 +140,8 @@ FitnessResult FitnessResultFromJson(const json& j) {
   r.product = GetNumber(j, "product", "");
   r.gate = GetNumber(j, "gate", "");
   r.gate_reason = GetString(j, "gate_reason", "");
+  if (j.contains("tau_f")) r.tau_f = GetNumber(j, "tau_f", "");  // older results lack them
+  if (j.contains("elite")) r.elite = GetBool(j, "elite", "");
   r.frames_used = GetInt(j, "frames_used", "");
   r.reference_frames = GetInt(j, "reference_frames", "");
   r.fps = GetNumber(j, "fps", "");

@@ -68,6 +68,11 @@ class Keys {
     }
     return keys_.back().second;
   }
+  V Max() const {
+    V m = keys_.front().second;
+    for (const auto& k : keys_) m = std::max(m, k.second);
+    return m;
+  }
 
  private:
   std::vector<std::pair<double, V>> keys_;
@@ -277,11 +282,14 @@ struct Channels {
   Keys<double> crouch{0.0};  // m, CoM lowered
   Keys<double> engage{0.0};  // 0: hands free, 1: hands on the box
   Keys<double> lean{0.0};    // m, ZMP reference moved forward (towards the toes)
+  Keys<double> hinge{0.0};   // rad, pelvis pitched forward (bending from the hips)
   // Box centre and yaw at time t (frame index k for the CoM path).
   std::function<Eigen::Vector3d(double t, int k)> box_pos;
   double box_yaw = 0.0;
   // Palm points in the box frame (x along the heading, z up, from the centre).
   Eigen::Vector3d palm_on_box[2];
+  // The faces' outward normals there (box frame): the palms come in and leave along them.
+  Eigen::Vector3d palm_normal[2] = {Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
   // Airborne: the box's weight is on the hands at time t.
   std::function<bool(double t)> carried = [](double) { return false; };
   // 0..1: how much of the box's weight the robot's CoM balances (ramped over lift and lower).
@@ -393,21 +401,24 @@ void PushScript(const Context& c, Authored& a, const ComPath& com) {
   const double t_push = g.t();
   g.Walk(distance * d, "push");
   const double t_push_end = g.t();
-  g.Stand(sc.release, "release");
+  g.Stand(sc.push_release, "release");
   g.Stand(sc.settle, "settle");
   a.duration = g.t();
   Channels& ch = a.ch;
   ch.crouch.To(t_reach, sc.reach, c.o.body.push_crouch);
-  ch.crouch.To(t_push_end, sc.release, 0.0);
+  ch.crouch.To(t_push_end, sc.push_release, 0.0);
   ch.lean.To(t_reach, sc.reach, c.o.body.lean);
-  ch.lean.To(t_push_end, sc.release, 0.0);
+  ch.lean.To(t_push_end, sc.push_release, 0.0);
+  ch.hinge.To(t_reach, sc.reach, c.o.body.push_hinge);
+  ch.hinge.To(t_push_end, sc.push_release, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
-  ch.engage.To(t_push_end, sc.release, 0.0);
+  ch.engage.To(t_push_end, sc.push_release, 0.0);
   ch.box_yaw = yaw;
   const double x = -(0.5 * c.box.size.x() + c.o.body.hand_offset);
   const double z = c.o.body.push_height - HalfZ(c);
   ch.palm_on_box[kLeft] = Eigen::Vector3d(x, c.o.body.push_spread, z);
   ch.palm_on_box[kRight] = Eigen::Vector3d(x, -c.o.body.push_spread, z);
+  ch.palm_normal[kLeft] = ch.palm_normal[kRight] = -Eigen::Vector3d::UnitX();
   const double fps = c.o.fps;
   const Eigen::Vector3d start(origin.x(), origin.y(), HalfZ(c));
   ch.box_pos = [=, &com](double t, int) {
@@ -512,6 +523,10 @@ void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
   ch.lean.To(t_lift, sc.lift, 0.0);
   ch.lean.To(t_lower, sc.lower, b.lean);
   ch.lean.To(t_release, sc.release, 0.0);
+  ch.hinge.To(t_reach, sc.reach, b.hinge);
+  ch.hinge.To(t_lift, sc.lift, 0.0);
+  ch.hinge.To(t_lower, sc.lower, b.hinge);
+  ch.hinge.To(t_release, sc.release, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
   ch.engage.To(t_release, sc.release, 0.0);
   GraspPalms(c, ch);
@@ -561,6 +576,8 @@ void HandoffScript(const Context& c, Authored& a, const ComPath& com) {
   ch.crouch.To(t_lift, sc.lift, 0.0);
   ch.lean.To(t_reach, sc.reach, b.lean);
   ch.lean.To(t_lift, sc.lift, 0.0);
+  ch.hinge.To(t_reach, sc.reach, b.hinge);
+  ch.hinge.To(t_lift, sc.lift, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
   GraspPalms(c, ch);
   const Eigen::Vector3d rest(p0.x(), p0.y(), HalfZ(c));
@@ -672,7 +689,10 @@ Synthesized Synthesize(const Context& c, const ScriptFn& script, const std::stri
       const Eigen::Vector3d free(c_xy.x() + rel.x(), c_xy.y() + rel.y(),
                                  n.palm_rel[h].z() - a.ch.crouch.At(t));
       const Eigen::Vector3d on = box + box_q * a.ch.palm_on_box[h];
-      palm_target[h].push_back((1 - e) * free + e * on);
+      // Half-way in (or out) the palm is body.pregrasp outside the face: it comes in along
+      // the face's normal instead of cutting through the box.
+      const Eigen::Vector3d away = o.body.pregrasp * (box_q * a.ch.palm_normal[h]);
+      palm_target[h].push_back((1 - e) * free + e * on + 4.0 * e * (1 - e) * away);
       auto [p, stance] = g.FootAt(h, t);
       sole_yaw[h].push_back(g.FootYawAt(h, t));
       sole_target[h].push_back(p);
@@ -710,7 +730,14 @@ Synthesized Synthesize(const Context& c, const ScriptFn& script, const std::stri
     auto height = kinematics::Target::Com(robot_com[uk], w.com_height_weight);
     height.tolerance = w.com_height_tolerance;
     p.targets.push_back(height);
-    auto pelvis = kinematics::Target::BodyOrientation("pelvis", q_yaw, w.pelvis_weight);
+    // Upright at the heading, or pitched forward by the script's hinge (its weight blended in).
+    const double hinge = a.ch.hinge.At(k * dt);
+    const double hinge_max = a.ch.hinge.Max();
+    const double hinge_share = hinge_max > 0 ? hinge / hinge_max : 0.0;
+    const Eigen::Quaterniond q_pelvis =
+        q_yaw * Eigen::Quaterniond(Eigen::AngleAxisd(hinge, Eigen::Vector3d::UnitY()));
+    auto pelvis = kinematics::Target::BodyOrientation(
+        "pelvis", q_pelvis, w.pelvis_weight + hinge_share * (w.hinge_weight - w.pelvis_weight));
     pelvis.tolerance = 10.0;  // a preference, never a failure
     p.targets.push_back(pelvis);
     const double e = engage[uk];

@@ -74,6 +74,7 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   ik.free_hand_tolerance =
       i.GetDouble("free_hand_tolerance", ik.free_hand_tolerance, Range::Between(1e-6, 10));
   ik.pelvis_weight = i.GetDouble("pelvis_weight", ik.pelvis_weight, Range::AtLeast(0));
+  ik.hinge_weight = i.GetDouble("hinge_weight", ik.hinge_weight, Range::AtLeast(0));
   ik.palm_orientation_weight =
       i.GetDouble("palm_orientation_weight", ik.palm_orientation_weight, Range::AtLeast(0));
   ik.posture_weight = i.GetDouble("posture_weight", ik.posture_weight, Range::Between(0, 10));
@@ -91,6 +92,9 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   bo.carry_height = b.GetDouble("carry_height", bo.carry_height, Range::Between(0.1, 3));
   bo.carry_reach = b.GetDouble("carry_reach", bo.carry_reach, Range::Between(0.1, 3));
   bo.lean = b.GetDouble("lean", bo.lean, Range::Between(-0.1, 0.1));
+  bo.hinge = b.GetDouble("hinge", bo.hinge, Range::Between(0, 1.5));
+  bo.push_hinge = b.GetDouble("push_hinge", bo.push_hinge, Range::Between(0, 1.5));
+  bo.pregrasp = b.GetDouble("pregrasp", bo.pregrasp, Range::Between(0, 0.5));
 
   const Config s = section.Section("script", true);
   ScriptOptions& sc = o.script;
@@ -102,6 +106,7 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   dur("lift", sc.lift);
   dur("lower", sc.lower);
   dur("release", sc.release);
+  dur("push_release", sc.push_release);
   dur("settle", sc.settle);
   dur("present_hold", sc.present_hold);
   dur("kick_back", sc.kick_back);

@@ -43,6 +43,7 @@ WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
   o.stance_speed = section.GetDouble("stance_speed", o.stance_speed, Range::Between(0, 5));
   o.load_ramp = section.GetDouble("load_ramp", o.load_ramp, Range::Between(0, 1));
   o.hand_loads = section.GetBool("hand_loads", o.hand_loads);
+  o.hand_forces = section.GetEnum("hand_forces", {"model", "measured"}, o.hand_forces);
   o.grip_depth = section.GetDouble("grip_depth", o.grip_depth, Range::Between(0, 0.1));
   o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
   o.filter = section.GetBool("filter", o.filter);
@@ -272,7 +273,32 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
       }
     }
   }
-  if (options_.hand_loads && hands_on_box_[k] && scene.has_box()) {
+  if (options_.hand_loads && options_.hand_forces == "measured" && scene.has_box()) {
+    // The forces the box exerts on each hand (contact forces of the last physics step).
+    const mjModel* m = scene.model();
+    const mjData* d = scene.data();
+    const int box = scene.ids().box_geom;
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& con = d->contact[c];
+      if (con.geom1 != box && con.geom2 != box) continue;
+      const int other = con.geom1 == box ? con.geom2 : con.geom1;
+      const int body = m->geom_bodyid[other];
+      const bool left = body == scene.ids().bodies.left_hand;
+      const bool right = body == scene.ids().bodies.right_hand;
+      if (!left && !right) continue;
+      mjtNum local[6];
+      mj_contactForce(m, d, c, local);
+      // local: the force of geom1 on geom2 in the contact frame (rows: normal, tangents).
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      for (int r = 0; r < 3; ++r) {
+        for (int i = 0; i < 3; ++i) f[i] += con.frame[3 * r + i] * local[r];
+      }
+      if (con.geom2 == box) f = -f;  // the box (geom2) pushes back on the hand (geom1)
+      (left ? ref.left_hand_force : ref.right_hand_force) += f;
+    }
+  }
+  if (options_.hand_loads && options_.hand_forces == "model" && hands_on_box_[k] &&
+      scene.has_box()) {
     const sim::ContactSummary c = sim::QueryContacts(scene);
     if (c.both_hands_box()) {
       const mjData* d = scene.data();

@@ -46,7 +46,7 @@ TEST_P(DefaultSeeds, AreValidReachTheirGoalsAndPassTheChecks) {
     ASSERT_TRUE(clip.has_object());
     EXPECT_EQ(clip.frames(), s.clip.frames());
     EXPECT_GE(clip.duration(), 3.0);
-    EXPECT_LE(clip.duration(), 18.0);  // a 2 m carry at 0.2 m steps (docs/seeds.md)
+    EXPECT_LE(clip.duration(), 11.0);  // a 2 m carry at 0.3 m per 0.55 s step (docs/seeds.md)
     EXPECT_EQ(clip.metadata.at("task"), name);
     // The task's own metric on the clip gives the requested goal.
     const Eigen::VectorXd achieved = task->AchievedGoal(clip);

@@ -3,6 +3,8 @@
 // residual (default_seeds_test.cc checks every default seed).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -59,6 +61,26 @@ TEST(Seeds, KickStrikesTheBoxWithAFoot) {
   EXPECT_LT((s.clip.ObjectPos(10) - s.clip.ObjectPos(0)).norm(), 1e-9);
 }
 
+// The reach bends from the hips (body.hinge: pelvis pitched forward) instead of squatting; with
+// the hinge off the pelvis stays near upright.
+TEST(Seeds, PickPlaceReachBendsFromTheHips) {
+  const auto task = tasks::LoadTask("pick_place");
+  const Eigen::Vector2d goal(1.2, 0.3);
+  auto max_tilt = [&](const SeedOptions& o) {
+    const Seed s = MakeSeed(*task, goal, Robot(), o);
+    double tilt = 0;
+    for (int t = 0; t < s.clip.frames(); ++t) {
+      const Eigen::Vector3d up = s.clip.RootQuat(t) * Eigen::Vector3d::UnitZ();
+      tilt = std::max(tilt, std::acos(std::clamp(up.z(), -1.0, 1.0)));
+    }
+    return tilt;
+  };
+  const SeedOptions defaults = SeedOptions::Load();
+  ASSERT_DOUBLE_EQ(defaults.body.hinge, 1.0);
+  EXPECT_GT(max_tilt(defaults), 0.8);
+  EXPECT_LT(max_tilt(OptionsWith("body: {hinge: 0.0}")), 0.6);
+}
+
 TEST(Seeds, GoalOutsideTheSeedRangeIsAnError) {
   const auto push = tasks::LoadTask("push");
   const SeedOptions options = SeedOptions::Load();
@@ -93,7 +115,7 @@ TEST(Seeds, UnreachableKeyframeNamesTheKeyframeAndTheResidual) {
 
 TEST(Seeds, NonConvergingIkIsAnError) {
   const auto task = tasks::LoadTask("push");
-  const SeedOptions options = OptionsWith("ik: {max_iterations: 1}\n");
+  const SeedOptions options = OptionsWith("ik: {max_iterations: 1, com_tolerance: 1.0e-6}\n");
   const std::string e =
       ErrorOf([&] { MakeSeed(*task, Eigen::Vector2d(1.6, 0.0), Robot(), options); });
   EXPECT_NE(e.find("keyframe '"), std::string::npos) << e;

@@ -43,6 +43,9 @@ struct FitnessOptions {
   double sigma_leg_joints = 0.04;    // rad
   double sigma_object_pose = 1.0;    // 6-DoF pose error units, see object_orientation_weight
 
+  // Fitness threshold of the elite archive (paper: tau_f; the paper gives no value).
+  double tau_f = 0.5;
+
   // Object pose error e^2 = |dp|^2 + object_orientation_weight * angle^2 (m^2 per rad^2).
   double object_orientation_weight = 1.0;
 

@@ -14,13 +14,13 @@ namespace dart::seeds {
 // The walking gait: footsteps of at most step_length (m) each, feet parallel at step_width,
 // ZMP preview control on the cart-table model for the CoM.
 struct GaitOptions {
-  double step_length = 0.2;     // m, largest advance of the gait centre per step
-  double step_width = 0.0;      // m, lateral distance of the soles; 0: as in the default pose
-  double double_support = 0.2;  // s, ZMP moves to the next stance sole
-  double single_support = 0.5;  // s, one foot swings
-  double swing_height = 0.05;   // m, swing-foot clearance (sine profile)
-  double weight_shift = 0.4;    // s, ZMP from the middle to the first stance sole (and back)
-  double preview_time = 1.6;    // s, preview window of the ZMP preview controller
+  double step_length = 0.3;      // m, largest advance of the gait centre per step
+  double step_width = 0.0;       // m, lateral distance of the soles; 0: as in the default pose
+  double double_support = 0.15;  // s, ZMP moves to the next stance sole
+  double single_support = 0.4;   // s, one foot swings
+  double swing_height = 0.05;    // m, swing-foot clearance (sine profile)
+  double weight_shift = 0.4;     // s, ZMP from the middle to the first stance sole (and back)
+  double preview_time = 1.6;     // s, preview window of the ZMP preview controller
 };
 
 // Whole-body IK of every frame (dart::kinematics::WholeBodyIk) and its tolerances.
@@ -30,14 +30,17 @@ struct SeedIkOptions {
   double foot_position_tolerance = 2e-3;     // m
   double foot_orientation_tolerance = 1e-2;  // rad
   double com_weight = 100.0;
-  double com_tolerance = 5e-3;           // m, CoM x-y
-  double com_height_weight = 1.0;        // CoM height (the crouch), a preference
-  double com_height_tolerance = 0.3;     // m
-  double hand_weight = 10.0;             // hands on the box
-  double hand_tolerance = 0.02;          // m, hands on the box
-  double free_hand_weight = 0.3;         // hands away from the box, towards their default place
-  double free_hand_tolerance = 0.25;     // m
-  double pelvis_weight = 0.1;            // pelvis upright at the heading
+  double com_tolerance = 5e-3;        // m, CoM x-y
+  double com_height_weight = 1.0;     // CoM height (the crouch), a preference
+  double com_height_tolerance = 0.3;  // m
+  double hand_weight = 10.0;          // hands on the box
+  double hand_tolerance = 0.02;       // m, hands on the box
+  double free_hand_weight = 0.3;      // hands away from the box, towards their default place
+  double free_hand_tolerance = 0.25;  // m
+  double pelvis_weight = 0.1;         // pelvis upright at the heading
+  // Pelvis towards the script's hinge pitch (bending over the box from the hips): the
+  // weight reached at the full hinge (blended in with it).
+  double hinge_weight = 2.0;
   double palm_orientation_weight = 0.0;  // palms towards their default orientation (a preference)
   // The posture term pulls towards the previous frame's solution (continuity), moved by
   // default_pull (fraction) towards the default pose.
@@ -47,28 +50,32 @@ struct SeedIkOptions {
 
 // The robot and the box.
 struct BodyOptions {
-  double crouch = 0.16;        // m, CoM lowered for reaching the box on the floor
-  double push_crouch = 0.12;   // m, CoM lowered while pushing
+  double crouch = 0.10;        // m, CoM lowered for reaching the box on the floor
+  double push_crouch = 0.08;   // m, CoM lowered while pushing
   double grasp_height = 0.28;  // m above the floor: hands on the side faces at this height
   double push_height = 0.28;   // m above the floor: hands on the rear face at this height
   double push_spread = 0.09;   // m, hands this far left / right of the rear face's centre
   double hand_offset = 0.0;    // m, palm site outside the face (hand half-thickness - squeeze)
-  double reach = 0.5;          // m, gait centre to box centre when the hands are on it
+  double reach = 0.4;          // m, gait centre to box centre when the hands are on it
   double carry_height = 0.75;  // m, box centre height while carried (pick-and-place)
   double carry_reach = 0.36;   // m, gait centre to box centre while carried
   double lean = 0.04;          // m, ZMP moved towards the toes while reaching low
+  double hinge = 1.0;          // rad, pelvis pitched forward while reaching low (hip hinge)
+  double push_hinge = 0.8;     // rad, pelvis pitched forward while pushing
+  double pregrasp = 0.08;      // m, palms this far outside the face half-way in / out
 };
 
 // The phases' durations (s) and distances (m) of the keyframe scripts.
 struct ScriptOptions {
-  double stand = 0.5;         // s, still at the start
-  double approach = 0.4;      // m, walked towards the box before reaching (0: none)
-  double reach = 1.2;         // s, crouch and hands to the box
-  double grip = 0.3;          // s, hands held on the box before it moves
-  double lift = 1.2;          // s, box from the floor to the carry / presenting pose
-  double lower = 1.2;         // s, box back to the floor
-  double release = 0.8;       // s, hands off the box and back up
-  double settle = 1.0;        // s, still at the end
+  double stand = 0.3;         // s, still at the start
+  double approach = 0.0;      // m, walked towards the box before reaching (0: none)
+  double reach = 1.0;         // s, crouch and hands to the box
+  double grip = 0.2;          // s, hands held on the box before it moves
+  double lift = 1.0;          // s, box from the floor to the carry / presenting pose
+  double lower = 1.4;         // s, box back to the floor
+  double release = 1.0;       // s, hands off the box and back up
+  double push_release = 0.7;  // s, push: hands off the rear face and back up
+  double settle = 0.5;        // s, still at the end
   double present_hold = 1.0;  // s, hand-off: box held at the goal at the end
   // Kick: the right foot swings back, strikes the rear face, returns; the box then slides to
   // the goal along a straight line with constant deceleration over kick_slide s.

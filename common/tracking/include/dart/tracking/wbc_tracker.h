@@ -32,6 +32,10 @@ struct WbcTrackerOptions {
   // lift-off (0: switch at once).
   double load_ramp = 0.1;  // s
   bool hand_loads = true;  // box load on the hands while the reference holds it
+  // How the hand loads are known: "model" (the box's weight and inertia shared by two gripping
+  // hands, plus the grip force) or "measured" (the hand-box contact forces of the last physics
+  // step, as a wrist force sensor would give them: pushing, gripping and carrying alike).
+  std::string hand_forces = "model";
   // While both hands touch the box (in the reference and in physics), each presses on it with
   // this force (N) along the line from the hand to the box centre: the grip that friction needs.
   double grip_force = 30.0;

@@ -1,0 +1,68 @@
+// KF -> DF on the default seeds (docs/seeds.md, "Evaluation of the default seeds"): the
+// authored seeds tracked in MuJoCo by the default wbc tracker. Each assertion is a result the
+// docs report: which seeds the robot tracks to the end and what happens to the box.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "dart/core/config.h"
+#include "dart/fitness/fitness_function.h"
+#include "dart/seeds/seed_maker.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
+#include "dart/tracking/tracker.h"
+
+namespace dart::seeds {
+namespace {
+
+tracking::EvalReport Track(const std::string& task_name, size_t index,
+                           const std::string& tracker_yaml = "") {
+  const auto task = tasks::LoadTask(task_name);
+  const std::vector<Seed> seeds = MakeDefaultSeeds(task_name);
+  EXPECT_LT(index, seeds.size());
+  const auto tracker = tracking::MakeTracker("wbc", Config::Parse(tracker_yaml, "<test>"));
+  const fitness::FitnessFunction fit;
+  return tracking::EvaluateReference(*task, *tracker, seeds.at(index).clip, fit);
+}
+
+// The pushes need the measured hand-box forces as the hands' loads (what `dart run` uses for
+// them): the box slides more than a metre, towards the goal.
+TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
+  const tracking::EvalReport r = Track("push", 0, "hand_forces: measured");
+  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+  ASSERT_TRUE(r.errors.has_box);
+  EXPECT_LT(r.errors.box_final_error, 0.3);
+  EXPECT_LT(r.errors.box_max_lift, 0.06) << "the box slides, it is not tipped over";
+  const Eigen::Vector2d start(0.5, 0.0);  // configs/tasks/push.yaml seed.origin
+  EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 1.0);
+}
+
+// Hand-off: both seeds tracked to the end, the box lifted from the floor to the goal height.
+TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
+  for (size_t i = 0; i < 2; ++i) {
+    SCOPED_TRACE(i);
+    const tracking::EvalReport r = Track("handoff", i);
+    EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+    EXPECT_GT(r.errors.box_max_lift, 0.4);
+  }
+}
+
+// Pick-and-place: the first seed is carried to the end and put down near its place.
+TEST(SeedTracking, PickPlaceSeedIsCarriedToTheEnd) {
+  const tracking::EvalReport r = Track("pick_place", 0);
+  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+  EXPECT_GT(r.errors.box_max_lift, 0.3);
+  EXPECT_LT(r.errors.box_final_error, 0.3);
+}
+
+// Kick: the robot stays up and its foot meets the box; the first seed clears tau_f = 0.5.
+TEST(SeedTracking, KickSeedStaysUpAndClearsTheThreshold) {
+  const tracking::EvalReport r = Track("kick", 0);
+  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+  EXPECT_DOUBLE_EQ(r.fitness.contact.value, 1.0);
+  EXPECT_DOUBLE_EQ(r.fitness.tau_f, 0.5);
+  EXPECT_TRUE(r.fitness.elite) << r.fitness.fitness;
+}
+
+}  // namespace
+}  // namespace dart::seeds
