@@ -110,24 +110,19 @@ RunSpec ReadSpec(const Config& cfg) {
   }
   const Config authored = cfg.Section("authored_seeds", /*optional=*/true);
   if (authored.Has("tasks")) spec.authored_tasks = authored.GetStrings("tasks");
-  for (const std::string& task : spec.authored_tasks) {
+  const auto check_task = [&](const char* key, const std::string& task) {
     const auto& names = seeds::SeedTaskNames();
     if (std::find(names.begin(), names.end(), task) == names.end()) {
-      Fail("{}: authored_seeds.tasks: '{}' has no seed script (expected one of {})", cfg.file(),
+      Fail("{}: authored_seeds.{}: '{}' has no seed script (expected one of {})", cfg.file(), key,
            task, fmt::join(names, ", "));
     }
-  }
+  };
+  for (const std::string& task : spec.authored_tasks) check_task("tasks", task);
   spec.seeds_config = authored.GetString("config", "seeds/default.yaml");
   // Tracker options per authored task (e.g. push: hand_forces: measured), checked now.
   const Config per_task = authored.Section("tracker_options", /*optional=*/true);
   for (const std::string& task : per_task.Keys()) {
-    const auto& names = seeds::SeedTaskNames();
-    if (std::find(names.begin(), names.end(), task) == names.end()) {
-      Fail(
-          "{}: authored_seeds.tracker_options: '{}' is not a task with a seed script (expected "
-          "one of {})",
-          cfg.file(), task, fmt::join(names, ", "));
-    }
+    check_task("tracker_options", task);
     spec.authored_tracker_options.emplace(task, per_task.Section(task));
     tracking::MakeTracker(spec.tracker, spec.authored_tracker_options.at(task));
   }

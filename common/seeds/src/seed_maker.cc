@@ -375,6 +375,14 @@ Gait NewGait(const Context& c, const Eigen::Vector2d& centre, double yaw) {
 
 double HalfZ(const Context& c) { return 0.5 * c.box.size.z(); }
 
+// Bending over the box: the CoM lowered, the ZMP leaning towards the toes and the pelvis
+// pitched forward blend together to these values over [t, t + d].
+void BendTo(Channels& ch, double t, double d, double crouch, double lean, double hinge) {
+  ch.crouch.To(t, d, crouch);
+  ch.lean.To(t, d, lean);
+  ch.hinge.To(t, d, hinge);
+}
+
 void GraspPalms(const Context& c, Channels& ch) {
   const double y = 0.5 * c.box.size.y() + c.o.body.hand_offset;
   const double z = c.o.body.grasp_height - HalfZ(c);
@@ -405,12 +413,8 @@ void PushScript(const Context& c, Authored& a, const ComPath& com) {
   g.Stand(sc.settle, "settle");
   a.duration = g.t();
   Channels& ch = a.ch;
-  ch.crouch.To(t_reach, sc.reach, c.o.body.push_crouch);
-  ch.crouch.To(t_push_end, sc.push_release, 0.0);
-  ch.lean.To(t_reach, sc.reach, c.o.body.lean);
-  ch.lean.To(t_push_end, sc.push_release, 0.0);
-  ch.hinge.To(t_reach, sc.reach, c.o.body.push_hinge);
-  ch.hinge.To(t_push_end, sc.push_release, 0.0);
+  BendTo(ch, t_reach, sc.reach, c.o.body.push_crouch, c.o.body.lean, c.o.body.push_hinge);
+  BendTo(ch, t_push_end, sc.push_release, 0.0, 0.0, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
   ch.engage.To(t_push_end, sc.push_release, 0.0);
   ch.box_yaw = yaw;
@@ -515,18 +519,10 @@ void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
   g.Stand(sc.settle, "settle");
   a.duration = g.t();
   Channels& ch = a.ch;
-  ch.crouch.To(t_reach, sc.reach, b.crouch);
-  ch.crouch.To(t_lift, sc.lift, 0.03);
-  ch.crouch.To(t_lower, sc.lower, b.crouch);
-  ch.crouch.To(t_release, sc.release, 0.0);
-  ch.lean.To(t_reach, sc.reach, b.lean);
-  ch.lean.To(t_lift, sc.lift, 0.0);
-  ch.lean.To(t_lower, sc.lower, b.lean);
-  ch.lean.To(t_release, sc.release, 0.0);
-  ch.hinge.To(t_reach, sc.reach, b.hinge);
-  ch.hinge.To(t_lift, sc.lift, 0.0);
-  ch.hinge.To(t_lower, sc.lower, b.hinge);
-  ch.hinge.To(t_release, sc.release, 0.0);
+  BendTo(ch, t_reach, sc.reach, b.crouch, b.lean, b.hinge);
+  BendTo(ch, t_lift, sc.lift, 0.03, 0.0, 0.0);
+  BendTo(ch, t_lower, sc.lower, b.crouch, b.lean, b.hinge);
+  BendTo(ch, t_release, sc.release, 0.0, 0.0, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
   ch.engage.To(t_release, sc.release, 0.0);
   GraspPalms(c, ch);
@@ -572,12 +568,8 @@ void HandoffScript(const Context& c, Authored& a, const ComPath& com) {
   g.Stand(sc.present_hold, "present");
   a.duration = g.t();
   Channels& ch = a.ch;
-  ch.crouch.To(t_reach, sc.reach, b.crouch);
-  ch.crouch.To(t_lift, sc.lift, 0.0);
-  ch.lean.To(t_reach, sc.reach, b.lean);
-  ch.lean.To(t_lift, sc.lift, 0.0);
-  ch.hinge.To(t_reach, sc.reach, b.hinge);
-  ch.hinge.To(t_lift, sc.lift, 0.0);
+  BendTo(ch, t_reach, sc.reach, b.crouch, b.lean, b.hinge);
+  BendTo(ch, t_lift, sc.lift, 0.0, 0.0, 0.0);
   ch.engage.To(t_reach, sc.reach, 1.0);
   GraspPalms(c, ch);
   const Eigen::Vector3d rest(p0.x(), p0.y(), HalfZ(c));
@@ -711,6 +703,7 @@ Synthesized Synthesize(const Context& c, const ScriptFn& script, const std::stri
   iko.max_iterations = o.ik.max_iterations;
   const kinematics::WholeBodyIk ik(c.robot, iko);
   const SeedIkOptions& w = o.ik;
+  const double hinge_max = a.ch.hinge.Max();
   auto problem = [&](int k, const Eigen::VectorXd& posture) {
     const auto uk = static_cast<size_t>(k);
     kinematics::IkProblem p;
@@ -732,7 +725,6 @@ Synthesized Synthesize(const Context& c, const ScriptFn& script, const std::stri
     p.targets.push_back(height);
     // Upright at the heading, or pitched forward by the script's hinge (its weight blended in).
     const double hinge = a.ch.hinge.At(k * dt);
-    const double hinge_max = a.ch.hinge.Max();
     const double hinge_share = hinge_max > 0 ? hinge / hinge_max : 0.0;
     const Eigen::Quaterniond q_pelvis =
         q_yaw * Eigen::Quaterniond(Eigen::AngleAxisd(hinge, Eigen::Vector3d::UnitY()));
