@@ -1,11 +1,14 @@
 // Generator throughput as ratios to this machine's libtorch float32 matmul rate, in one run:
 // training (tokens/s; model FLOPs = 3 x Generator::ForwardFlopsPerWindow per window, forward +
-// backward) and DDIM-10 sampling of one window with CFG (windows/s; 2 passes x 10 steps x the
-// forward FLOPs). `of_matmul` is the achieved model FLOP rate (wall clock) over the 512 x 512
-// matmul rate measured at start-up: the share of the machine's dense-matmul speed the generator
-// reaches. Model: the default windows (h 10, H 40) with a small network (width 64,
-// 2 + 2 layers), on the shared demo. Skips when the demo is not there. `peak_rss_MB`: the
-// process's peak resident memory after each benchmark (training runs first).
+// backward) and DDIM-10 sampling with CFG of batches of 1-64 candidate windows in one run
+// (Generator::SampleWindows; windows/s; 2 passes x 10 steps x the forward FLOPs per window), in
+// runs of the default sample.max_batch (8) windows and, for comparison, in one run (max_batch =
+// batch).
+// `of_matmul` is the achieved model FLOP rate (wall clock) over the 512 x 512 matmul rate
+// measured at start-up: the share of the machine's dense-matmul speed the generator reaches.
+// Model: the default windows (h 10, H 40) with a small network (width 64, 2 + 2 layers), on the
+// shared demo. Skips when the demo is not there. `peak_rss_MB`: the process's peak resident
+// memory after each benchmark (training runs first).
 //
 //   build/release/benchmarks/generator_bench
 #include <benchmark/benchmark.h>
@@ -94,6 +97,8 @@ void BM_SampleDdim10(benchmark::State& state) {
   const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
   gen::GeneratorOptions o = BenchOptions();
   o.train.steps = 1;
+  // state.range(1): windows per denoiser call (sample.max_batch); 0 = the default.
+  if (state.range(1) > 0) o.sample.max_batch = static_cast<int>(state.range(1));
   gen::Generator g(o, dart::motion::FrameFeatures::FromJointTable(robot.joints()), *task);
   g.Train({clip}, *task);
   const auto windows = dart::motion::SegmentClip(clip, g.codec(), o.TrainWindows());
@@ -101,12 +106,18 @@ void BM_SampleDdim10(benchmark::State& state) {
   const Eigen::VectorXd cond =
       gen::WindowCondition(*task, task->AchievedGoal(clip), clip, w.anchor_frame);
   const dart::motion::RowMatrix hist = w.features.topRows(o.history);
+  // A batch of candidates: state.range(0) windows per DDIM run, each with its own seed.
+  const auto batch = static_cast<size_t>(state.range(0));
+  const std::vector<dart::motion::RowMatrix> hists(batch, hist);
+  const std::vector<Eigen::VectorXd> conds(batch, cond);
+  std::vector<uint64_t> seeds(batch);
   uint64_t seed = 0;
   int64_t count = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(g.SampleWindow(hist, cond, ++seed));
-    ++count;
+    for (uint64_t& s : seeds) s = ++seed;
+    benchmark::DoNotOptimize(g.SampleWindows(hists, conds, seeds));
+    count += static_cast<int64_t>(batch);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -117,7 +128,17 @@ void BM_SampleDdim10(benchmark::State& state) {
   state.counters["of_matmul"] = model_gflops / MatmulGflops();
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
-BENCHMARK(BM_SampleDdim10)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SampleDdim10)
+    ->ArgNames({"batch", "max_batch"})
+    ->Args({1, 0})
+    ->Args({8, 0})
+    ->Args({16, 0})
+    ->Args({32, 0})
+    ->Args({64, 0})
+    ->Args({16, 16})
+    ->Args({64, 64})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 }  // namespace
 

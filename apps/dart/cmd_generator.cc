@@ -250,9 +250,15 @@ void AddAblate(CLI::App& group) {
       std::vector<generator::ClipMetrics> metrics;
       const fs::path dir = fs::path(a->output) / v.name;
       fs::create_directories(dir);
+      std::vector<motion::Clip> starts;
+      std::vector<uint64_t> seeds;
       for (size_t i = 0; i < goals.size(); ++i) {
-        const motion::Clip& start = gen.start_frames()[i % gen.start_frames().size()];
-        motion::Clip clip = gen.Generate(*task, goals[i], start, a->seed + i);
+        starts.push_back(gen.start_frames()[i % gen.start_frames().size()]);
+        seeds.push_back(a->seed + i);
+      }
+      std::vector<motion::Clip> generated = gen.GenerateBatch(*task, goals, starts, seeds);
+      for (size_t i = 0; i < goals.size(); ++i) {
+        motion::Clip& clip = generated[i];
         motion::ComputeForwardKinematics(robot.model(), clip);
         motion::WriteClipNpz(clip, dir / fmt::format("goal_{:02d}.npz", i));
         metrics.push_back(generator::ScoreGeneratedClip(*task, goals[i], clip));
@@ -283,6 +289,7 @@ void AddGenerate(CLI::App& app) {
   struct Args {
     std::string ckpt, task, goal, output, start, model;
     int n = 1;
+    int batch = 16;
     uint64_t seed = 0;
     double guidance = -1;
     int max_frames = 0;
@@ -295,6 +302,9 @@ void AddGenerate(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "Folder for the clips (gen_000.npz, ...)")->required();
   cmd->add_option("--n", a->n, "Number of clips")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--batch", a->batch, "Clips sampled together in one batched DDIM run")
+      ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the first clip (clip i uses seed + i)")
       ->capture_default_str();
@@ -330,15 +340,26 @@ void AddGenerate(CLI::App& app) {
     const std::optional<double> guidance =
         a->guidance >= 0 ? std::optional<double>(a->guidance) : std::nullopt;
     Progress progress("generate", a->n);
-    for (int i = 0; i < a->n; ++i) {
-      const motion::Clip& start = starts[static_cast<size_t>(i) % starts.size()];
-      motion::Clip clip = gen.Generate(*task, goal, start, a->seed + i, guidance);
-      motion::ComputeForwardKinematics(robot.model(), clip);  // body poses for dart eval
-      const fs::path out = fs::path(a->output) / fmt::format("gen_{:03d}.npz", i);
-      motion::WriteClipNpz(clip, out);
-      progress.Tick();
-      fmt::print("{}: {} frames ({:.2f} s), achieved goal {} for {}\n", out.string(), clip.frames(),
-                 clip.duration(), Vec(task->AchievedGoal(clip)), Vec(goal));
+    for (int first = 0; first < a->n; first += a->batch) {
+      const int count = std::min(a->batch, a->n - first);
+      std::vector<Eigen::VectorXd> goals(static_cast<size_t>(count), goal);
+      std::vector<motion::Clip> batch_starts;
+      std::vector<uint64_t> seeds;
+      for (int i = first; i < first + count; ++i) {
+        batch_starts.push_back(starts[static_cast<size_t>(i) % starts.size()]);
+        seeds.push_back(a->seed + static_cast<uint64_t>(i));
+      }
+      std::vector<motion::Clip> clips =
+          gen.GenerateBatch(*task, goals, batch_starts, seeds, guidance);
+      for (int j = 0; j < count; ++j) {
+        motion::Clip& clip = clips[static_cast<size_t>(j)];
+        motion::ComputeForwardKinematics(robot.model(), clip);  // body poses for dart eval
+        const fs::path out = fs::path(a->output) / fmt::format("gen_{:03d}.npz", first + j);
+        motion::WriteClipNpz(clip, out);
+        progress.Tick();
+        fmt::print("{}: {} frames ({:.2f} s), achieved goal {} for {}\n", out.string(),
+                   clip.frames(), clip.duration(), Vec(task->AchievedGoal(clip)), Vec(goal));
+      }
     }
     progress.Done();
   });

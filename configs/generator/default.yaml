@@ -42,3 +42,4 @@ sample:
   max_frames: 1500     # length limit of a generated clip (frames, start frames included)
   goal_tolerance: 0.1  # stop once |achieved goal - goal| <= this (task units, e.g. m)
   min_segments: 1      # segments generated before the goal test applies
+  max_batch: 8         # windows per batched denoiser call (larger batches run in parts; CPU: 8, a GPU wants 64+)

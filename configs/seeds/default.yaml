@@ -37,7 +37,7 @@ ik:                     # whole-body IK per frame (common/kinematics): weights a
 body:                   # robot and box geometry of the scripts
   crouch: 0.10          # m, CoM lowered to reach the box on the floor (pick-and-place, hand-off)
   push_crouch: 0.08     # m, CoM lowered while pushing
-  grasp_height: 0.28    # m above the floor: palms on the side faces at this height
+  grasp_height: 0.15    # m above the floor: palms on the side faces at this height (the box centre's)
   push_height: 0.28     # m above the floor: palms on the rear face at this height
   push_spread: 0.09     # m, palms this far left / right of the rear face's centre
   hand_offset: 0.0      # m, palm site outside the face (0: on it; the hand geom centre lies ~1.5 cm further)
@@ -58,6 +58,7 @@ script:                 # phase durations (s) and distances (m)
   lower: 1.4            # s, box back down to the floor
   release: 1.0          # s, palms off the box, stand up
   push_release: 0.7     # s, push: palms off the rear face, stand up
+  carry_overlap: 0.7    # s, pick-and-place: the carry walk starts this long before the lift ends, the lowering as long before the walk ends
   settle: 0.5           # s, still at the end
   present_hold: 1.0     # s, hand-off: box held at the goal until the end
   kick_back: 0.5        # s, kicking (right) foot swings back

@@ -391,40 +391,89 @@ motion::RowMatrix Generator::SampleWindow(const motion::RowMatrix& history,
                                           const Eigen::VectorXd& condition, uint64_t seed,
                                           std::optional<double> guidance,
                                           bool unconditional) const {
+  return SampleWindows({history}, {condition}, {seed}, guidance, unconditional).front();
+}
+
+std::vector<motion::RowMatrix> Generator::SampleWindows(
+    const std::vector<motion::RowMatrix>& histories, const std::vector<Eigen::VectorXd>& conditions,
+    const std::vector<uint64_t>& seeds, std::optional<double> guidance, bool unconditional) const {
   Impl& m = *impl_;
   const int h = m.options.history, rows = m.tokens.rows, dim = m.codec.layout().dim();
-  if (history.rows() != h || history.cols() != dim) {
-    Fail("generator: history must be [{}, {}] features, got [{}, {}]", h, dim, history.rows(),
-         history.cols());
+  const auto n = static_cast<int64_t>(histories.size());
+  if (n == 0) return {};
+  if (conditions.size() != histories.size() || seeds.size() != histories.size()) {
+    Fail(
+        "generator: SampleWindows needs one condition and one seed per history ({} histories, "
+        "{} conditions, {} seeds)",
+        histories.size(), conditions.size(), seeds.size());
+  }
+  for (size_t b = 0; b < histories.size(); ++b) {
+    if (histories[b].rows() != h || histories[b].cols() != dim) {
+      Fail("generator: history must be [{}, {}] features, got [{}, {}] (window {})", h, dim,
+           histories[b].rows(), histories[b].cols(), b);
+    }
+  }
+  const auto chunk = static_cast<size_t>(m.options.sample.max_batch);
+  if (histories.size() > chunk) {
+    // In runs of max_batch windows (each window's sample depends only on its own inputs).
+    std::vector<motion::RowMatrix> out;
+    out.reserve(histories.size());
+    for (size_t first = 0; first < histories.size(); first += chunk) {
+      const size_t last = std::min(histories.size(), first + chunk);
+      const auto part = [&](const auto& v) {
+        return std::vector<typename std::decay_t<decltype(v)>::value_type>(
+            v.begin() + static_cast<std::ptrdiff_t>(first),
+            v.begin() + static_cast<std::ptrdiff_t>(last));
+      };
+      for (motion::RowMatrix& o :
+           SampleWindows(part(histories), part(conditions), part(seeds), guidance, unconditional)) {
+        out.push_back(std::move(o));
+      }
+    }
+    return out;
   }
   torch::NoGradGuard guard;
   const double w = guidance.value_or(m.options.diffusion.guidance);
-  const torch::Tensor hist = m.NormFeatures(history).unsqueeze(0).to(m.device);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  std::vector<float> noise(static_cast<size_t>(rows - h) * dim);
-  for (float& v : noise) v = normal(rng);
+  std::vector<torch::Tensor> hs, cs;
+  // The initial noise of each window comes from its own seed (std::mt19937_64): a window's
+  // sample does not depend on the others in the batch.
+  std::vector<float> noise(static_cast<size_t>(n) * (rows - h) * dim);
+  for (int64_t b = 0; b < n; ++b) {
+    hs.push_back(m.NormFeatures(histories[static_cast<size_t>(b)]));
+    cs.push_back(m.NormCond(conditions[static_cast<size_t>(b)]));
+    std::mt19937_64 rng(seeds[static_cast<size_t>(b)]);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    float* v = noise.data() + static_cast<size_t>(b) * (rows - h) * dim;
+    for (int i = 0; i < (rows - h) * dim; ++i) v[i] = normal(rng);
+  }
+  const torch::Tensor hist = torch::stack(hs).to(m.device);
   torch::Tensor x = torch::cat(
-      {hist, torch::from_blob(noise.data(), {1, rows - h, dim}, torch::kFloat32).to(m.device)}, 1);
-  const torch::Tensor cond = m.NormCond(condition).unsqueeze(0).to(m.device);
+      {hist, torch::from_blob(noise.data(), {n, rows - h, dim}, torch::kFloat32).to(m.device)}, 1);
+  const torch::Tensor cond = torch::stack(cs).to(m.device);
   const auto i64 = torch::TensorOptions().dtype(torch::kInt64).device(m.device);
   const std::vector<int> ks =
       DdimLevels(m.options.diffusion.train_steps, m.options.diffusion.ddim_steps);
   for (size_t i = 0; i + 1 < ks.size(); ++i) {
-    torch::Tensor level = torch::full({1, rows, m.tokens.groups}, ks[i], i64);
+    torch::Tensor level = torch::full({n, rows, m.tokens.groups}, ks[i], i64);
     level.narrow(1, 0, h).zero_();
-    const torch::Tensor main = torch::full({1}, ks[i], i64);
+    const torch::Tensor main = torch::full({n}, ks[i], i64);
     const torch::Tensor x0 = m.GuidedX0(x, level, main, cond, w, unconditional);
     const double a = m.alpha_bar[ks[i]], an = m.alpha_bar[ks[i + 1]];
     const torch::Tensor eps = (x - std::sqrt(a) * x0) / std::sqrt(std::max(1.0 - a, 1e-12));
     x = std::sqrt(an) * x0 + std::sqrt(1.0 - an) * eps;
     x.narrow(1, 0, h).copy_(hist);  // inpainting: the history is given at every step
   }
-  motion::RowMatrix out = ToRowMatrix(x.squeeze(0));
-  for (int r = 0; r < rows; ++r) {
-    out.row(r) = out.row(r).cwiseProduct(m.std.transpose()) + m.mean.transpose();
+  const torch::Tensor x_cpu = x.to(torch::kCPU);
+  std::vector<motion::RowMatrix> out;
+  out.reserve(histories.size());
+  for (int64_t b = 0; b < n; ++b) {
+    motion::RowMatrix o = ToRowMatrix(x_cpu[b]);
+    for (int r = 0; r < rows; ++r) {
+      o.row(r) = o.row(r).cwiseProduct(m.std.transpose()) + m.mean.transpose();
+    }
+    o.topRows(h) = histories[static_cast<size_t>(b)];  // exactly the given history
+    out.push_back(std::move(o));
   }
-  out.topRows(h) = history;  // exactly the given history
   return out;
 }
 
@@ -498,76 +547,123 @@ Eigen::MatrixXd Generator::GroupCrossAttention(const motion::RowMatrix& window,
 motion::Clip Generator::Generate(const tasks::Task& task, const Eigen::VectorXd& goal,
                                  const motion::Clip& start, uint64_t seed,
                                  std::optional<double> guidance) const {
+  return GenerateBatch(task, {goal}, {start}, {seed}, guidance).front();
+}
+
+std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
+                                                   const std::vector<Eigen::VectorXd>& goals,
+                                                   const std::vector<motion::Clip>& starts,
+                                                   const std::vector<uint64_t>& seeds,
+                                                   std::optional<double> guidance) const {
   Impl& m = *impl_;
   if (task.name() != m.task) Fail("generator: trained for task {}, not {}", m.task, task.name());
-  if (start.frames() < 1) Fail("generator: the start clip has no frames");
+  if (starts.size() != goals.size() || seeds.size() != goals.size()) {
+    Fail(
+        "generator: GenerateBatch needs one start clip and one seed per goal ({} goals, {} "
+        "starts, {} seeds)",
+        goals.size(), starts.size(), seeds.size());
+  }
   const bool with_object = m.codec.layout().with_object();
-  if (with_object && !start.has_object()) {
-    Fail("generator: task {} needs a start clip with the object pose", m.task);
-  }
   const int h = m.options.history;
-  motion::Clip out = LightPrefix(start, start.frames());
-  if (!with_object) {
-    out.object_pos.resize(0, 3);
-    out.object_quat.resize(0, 4);
-  }
-  out.contacts.resize(out.frames(), 0);
-  out.contact_names.clear();
-  const int prefix = out.frames();
-  int segments = 0;
-  while (true) {
-    const int last = out.frames() - 1;
-    std::vector<int> frames(h);
-    for (int i = 0; i < h; ++i) frames[i] = std::max(0, last - (h - 1) + i);
-    const motion::AnchorPose anchor = motion::AnchorAt(out, last);
-    const motion::RowMatrix history = m.codec.Encode(out, frames, anchor, h - 1);
-    const Eigen::VectorXd cond = WindowCondition(task, goal, out, last);
-    const uint64_t s = seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(segments);
-    const motion::RowMatrix window = SampleWindow(history, cond, s, guidance);
-    const motion::Clip decoded = m.codec.Decode(window, anchor, out.fps, with_object);
-    const int add = std::min(m.options.horizon, m.options.sample.max_frames - out.frames());
-    const int t0 = out.frames();
-    const int total = t0 + add;
-    out.root_pos.conservativeResize(total, 3);
-    out.root_quat.conservativeResize(total, 4);
-    out.joint_pos.conservativeResize(total, Eigen::NoChange);
-    if (with_object) {
-      out.object_pos.conservativeResize(total, 3);
-      out.object_quat.conservativeResize(total, 4);
+  const size_t n = goals.size();
+  std::vector<motion::Clip> outs(n);
+  std::vector<int> prefix(n), segments(n, 0);
+  std::vector<bool> done(n, false);
+  for (size_t b = 0; b < n; ++b) {
+    const motion::Clip& start = starts[b];
+    if (start.frames() < 1) Fail("generator: start clip {} has no frames", b);
+    if (with_object && !start.has_object()) {
+      Fail("generator: task {} needs start clips with the object pose (start {} has none)", m.task,
+           b);
     }
-    for (int i = 0; i < add; ++i) {
-      const int r = h + i, t = t0 + i;
-      out.root_pos.row(t) = decoded.root_pos.row(r);
-      out.root_quat.row(t) = decoded.root_quat.row(r);
-      if (out.root_quat.row(t).dot(out.root_quat.row(t - 1)) < 0) out.root_quat.row(t) *= -1.0;
-      out.joint_pos.row(t) = decoded.joint_pos.row(r);
+    if (goals[b].size() != m.goal_dims) {
+      Fail("generator: goal {} has {} values, but task {} has {} goal dims", b, goals[b].size(),
+           m.task, m.goal_dims);
+    }
+    motion::Clip& out = outs[b];
+    out = LightPrefix(start, start.frames());
+    if (!with_object) {
+      out.object_pos.resize(0, 3);
+      out.object_quat.resize(0, 4);
+    }
+    out.contacts.resize(out.frames(), 0);
+    out.contact_names.clear();
+    prefix[b] = out.frames();
+  }
+  // Every unfinished clip gets its next segment from one batched DDIM run.
+  while (true) {
+    std::vector<size_t> active;
+    std::vector<motion::RowMatrix> histories;
+    std::vector<Eigen::VectorXd> conds;
+    std::vector<uint64_t> window_seeds;
+    std::vector<motion::AnchorPose> anchors;
+    for (size_t b = 0; b < n; ++b) {
+      if (done[b]) continue;
+      const motion::Clip& out = outs[b];
+      const int last = out.frames() - 1;
+      std::vector<int> frames(h);
+      for (int i = 0; i < h; ++i) frames[i] = std::max(0, last - (h - 1) + i);
+      anchors.push_back(motion::AnchorAt(out, last));
+      histories.push_back(m.codec.Encode(out, frames, anchors.back(), h - 1));
+      conds.push_back(WindowCondition(task, goals[b], out, last));
+      window_seeds.push_back(seeds[b] * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(segments[b]));
+      active.push_back(b);
+    }
+    if (active.empty()) break;
+    const std::vector<motion::RowMatrix> windows =
+        SampleWindows(histories, conds, window_seeds, guidance);
+    for (size_t a = 0; a < active.size(); ++a) {
+      const size_t b = active[a];
+      motion::Clip& out = outs[b];
+      const motion::Clip decoded = m.codec.Decode(windows[a], anchors[a], out.fps, with_object);
+      const int add = std::min(m.options.horizon, m.options.sample.max_frames - out.frames());
+      const int t0 = out.frames();
+      const int total = t0 + add;
+      out.root_pos.conservativeResize(total, 3);
+      out.root_quat.conservativeResize(total, 4);
+      out.joint_pos.conservativeResize(total, Eigen::NoChange);
       if (with_object) {
-        out.object_pos.row(t) = decoded.object_pos.row(r);
-        out.object_quat.row(t) = decoded.object_quat.row(r);
-        if (out.object_quat.row(t).dot(out.object_quat.row(t - 1)) < 0) {
-          out.object_quat.row(t) *= -1.0;
+        out.object_pos.conservativeResize(total, 3);
+        out.object_quat.conservativeResize(total, 4);
+      }
+      for (int i = 0; i < add; ++i) {
+        const int r = h + i, t = t0 + i;
+        out.root_pos.row(t) = decoded.root_pos.row(r);
+        out.root_quat.row(t) = decoded.root_quat.row(r);
+        if (out.root_quat.row(t).dot(out.root_quat.row(t - 1)) < 0) out.root_quat.row(t) *= -1.0;
+        out.joint_pos.row(t) = decoded.joint_pos.row(r);
+        if (with_object) {
+          out.object_pos.row(t) = decoded.object_pos.row(r);
+          out.object_quat.row(t) = decoded.object_quat.row(r);
+          if (out.object_quat.row(t).dot(out.object_quat.row(t - 1)) < 0) {
+            out.object_quat.row(t) *= -1.0;
+          }
         }
       }
-    }
-    out.contacts.resize(total, 0);
-    ++segments;
-    if (out.frames() >= m.options.sample.max_frames || add <= 0) break;
-    if (segments >= m.options.sample.min_segments) {
-      const Eigen::VectorXd achieved = task.AchievedGoal(out);
-      if ((achieved - goal).norm() <= m.options.sample.goal_tolerance) break;
+      out.contacts.resize(total, 0);
+      ++segments[b];
+      if (out.frames() >= m.options.sample.max_frames || add <= 0) {
+        done[b] = true;
+      } else if (segments[b] >= m.options.sample.min_segments) {
+        const Eigen::VectorXd achieved = task.AchievedGoal(out);
+        if ((achieved - goals[b]).norm() <= m.options.sample.goal_tolerance) done[b] = true;
+      }
     }
   }
-  out.metadata["task"] = m.task;
-  std::string g;
-  for (int i = 0; i < goal.size(); ++i) g += fmt::format("{}{}", i ? "," : "", goal(i));
-  out.metadata["goal"] = g;
-  out.metadata["generator"] =
-      m.options.model.architecture == Architecture::kDual ? "dual_dit" : "flat_dit";
-  out.metadata["generator_seed"] = std::to_string(seed);
-  out.metadata["generator_segments"] = std::to_string(segments);
-  out.metadata["generator_start_frames"] = std::to_string(prefix);
-  out.metadata["source"] = "dart generate";
-  return out;
+  for (size_t b = 0; b < n; ++b) {
+    motion::Clip& out = outs[b];
+    out.metadata["task"] = m.task;
+    std::string g;
+    for (int i = 0; i < goals[b].size(); ++i) g += fmt::format("{}{}", i ? "," : "", goals[b](i));
+    out.metadata["goal"] = g;
+    out.metadata["generator"] =
+        m.options.model.architecture == Architecture::kDual ? "dual_dit" : "flat_dit";
+    out.metadata["generator_seed"] = std::to_string(seeds[b]);
+    out.metadata["generator_segments"] = std::to_string(segments[b]);
+    out.metadata["generator_start_frames"] = std::to_string(prefix[b]);
+    out.metadata["source"] = "dart generate";
+  }
+  return outs;
 }
 
 double MeasureMatmulGflops(int size, double seconds, const std::string& device_name) {

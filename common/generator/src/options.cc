@@ -55,6 +55,8 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
       sample.GetDouble("goal_tolerance", o.sample.goal_tolerance, Range::AtLeast(0));
   o.sample.min_segments = static_cast<int>(
       sample.GetInt("min_segments", o.sample.min_segments, Range::Between(1, 1e6)));
+  o.sample.max_batch =
+      static_cast<int>(sample.GetInt("max_batch", o.sample.max_batch, Range::Between(1, 1e5)));
 
   const Config window = config.Section("window", true);
   o.history = static_cast<int>(window.GetInt("history", o.history, Range::Between(1, 10000)));
@@ -76,14 +78,14 @@ std::string GeneratorOptions::ToYaml() const {
       "goal_drop_prob: {}, guidance: {}}}\n"
       "train: {{steps: {}, batch: {}, lr: {}, weight_decay: {}, ema: {}, window_stride: {}, "
       "seed: {}, log_every: {}}}\n"
-      "sample: {{max_frames: {}, goal_tolerance: {}, min_segments: {}}}\n",
+      "sample: {{max_frames: {}, goal_tolerance: {}, min_segments: {}, max_batch: {}}}\n",
       device, history, horizon, model.architecture == Architecture::kFlat ? "flat" : "dual",
       model.width, model.heads, model.global_layers, model.local_layers, model.flat_layers,
       model.mlp_ratio, model.dropout, diffusion.train_steps, diffusion.ddim_steps,
       diffusion.unmask_prob, diffusion.unmask_fraction, diffusion.goal_drop_prob,
       diffusion.guidance, train.steps, train.batch, train.lr, train.weight_decay, train.ema,
       train.window_stride, train.seed, train.log_every, sample.max_frames, sample.goal_tolerance,
-      sample.min_segments);
+      sample.min_segments, sample.max_batch);
 }
 
 void GeneratorOptions::Validate() const {

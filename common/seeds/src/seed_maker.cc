@@ -509,11 +509,15 @@ void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
   g.Stand(sc.reach, "reach");
   g.Stand(sc.grip, "grip");
   const double t_lift = g.t();
-  g.Stand(sc.lift, "lift");
+  // The carry walk starts `carry_overlap` before the lift ends (its first weight shift while the
+  // box still rises) and the lowering starts as long before the walk ends.
+  const double overlap = std::min({sc.carry_overlap, sc.lift, sc.lower});
+  g.Stand(sc.lift - overlap, "lift");
   const double t_carry = g.t();
   g.Walk(disp, "carry");
-  const double t_lower = g.t();
-  g.Stand(sc.lower, "lower");
+  const double t_walked = g.t();
+  const double t_lower = std::max(t_carry, t_walked - overlap);
+  g.Stand(sc.lower - (t_walked - t_lower), "lower");
   const double t_release = g.t();
   g.Stand(sc.release, "release");
   g.Stand(sc.settle, "settle");
@@ -530,16 +534,17 @@ void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
   const Eigen::Vector3d rest(p0.x(), p0.y(), HalfZ(c));
   const Eigen::Vector3d up(b.carry_reach - b.reach, 0.0, b.carry_height - HalfZ(c));
   ch.box_pos = [=, &com](double t, int) {
-    Eigen::Vector3d p = rest + Ramp(t, t_lift, t_carry) * up - Ramp(t, t_lower, t_release) * up;
+    Eigen::Vector3d p =
+        rest + Ramp(t, t_lift, t_lift + sc.lift) * up - Ramp(t, t_lower, t_release) * up;
     if (t > t_carry && com.pos.rows() > 0) {
       const int k0 = static_cast<int>(std::lround(t_carry * fps));
-      const int k = static_cast<int>(std::lround(std::min(t, t_lower) * fps));
-      const int k1 = static_cast<int>(std::lround(t_lower * fps));
+      const int k = static_cast<int>(std::lround(std::min(t, t_walked) * fps));
+      const int k1 = static_cast<int>(std::lround(t_walked * fps));
       // The CoM's progress, corrected smoothly so that the carry ends exactly at the goal
       // displacement (the CoM may still lag the last footstep by millimetres).
       const Eigen::Vector2d dc = com.At(k) - com.At(k0);
       const Eigen::Vector2d end = com.At(k1) - com.At(k0);
-      p.head<2>() += dc + Ramp(t, t_carry, t_lower) * (disp - end);
+      p.head<2>() += dc + Ramp(t, t_carry, t_walked) * (disp - end);
     }
     return p;
   };

@@ -107,6 +107,7 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   dur("lower", sc.lower);
   dur("release", sc.release);
   dur("push_release", sc.push_release);
+  dur("carry_overlap", sc.carry_overlap);
   dur("settle", sc.settle);
   dur("present_hold", sc.present_hold);
   dur("kick_back", sc.kick_back);

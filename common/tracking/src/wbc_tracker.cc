@@ -45,6 +45,7 @@ WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
   o.hand_loads = section.GetBool("hand_loads", o.hand_loads);
   o.hand_forces = section.GetEnum("hand_forces", {"model", "measured"}, o.hand_forces);
   o.grip_depth = section.GetDouble("grip_depth", o.grip_depth, Range::Between(0, 0.1));
+  o.hand_anchor = section.GetEnum("hand_anchor", {"box", "reference"}, o.hand_anchor);
   o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
   o.filter = section.GetBool("filter", o.filter);
   o.filter_config = section.GetString("filter_config", o.filter_config);
@@ -179,10 +180,22 @@ void WbcTracker::Reset(const motion::Clip& raw_reference, int /*start_frame*/,
   const motion::RowMatrix com_vel = motion::Differentiate(com, fps);
   const motion::RowMatrix com_acc = Smooth(motion::Differentiate(com_vel, fps), half);
   box_acc_.resize(0, 3);
+  box_pos_.resize(0, 3);
+  box_quat_.clear();
   box_mass_ = scene.has_box() ? m->body_mass[scene.ids().box_body] : 0.0;
   if (reference.has_object()) {
     box_acc_ =
         Smooth(motion::Differentiate(motion::Differentiate(reference.object_pos, fps), fps), half);
+    box_pos_ = reference.object_pos;
+    for (int t = 0; t < frames; ++t) box_quat_.push_back(reference.ObjectQuat(t));
+  }
+  // The reference box off the floor: its centre more than 1 cm above its resting height.
+  box_airborne_.assign(static_cast<size_t>(frames), false);
+  if (reference.has_object() && scene.has_box()) {
+    const double rest = 0.5 * scene.options().box_size.z();
+    for (int t = 0; t < frames; ++t) {
+      box_airborne_[static_cast<size_t>(t)] = reference.object_pos(t, 2) > rest + 0.01;
+    }
   }
 
   // Load ramps: frames since the stance began and until it ends (a stance that touches either
@@ -251,11 +264,20 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   control::WbcReference ref = refs_[static_cast<size_t>(t)];
   const auto k = static_cast<size_t>(t);
   if (hands_on_box_[k] && scene.has_box()) {
-    // Hands to their places on the box where the box actually is, pressed into it.
+    // Hands to their places on the box (where it actually is, or where the reference has it),
+    // pressed into it.
     const mjData* d = scene.data();
     const int box = scene.ids().box_body;
-    const Eigen::Vector3d centre(d->xpos[3 * box], d->xpos[3 * box + 1], d->xpos[3 * box + 2]);
-    const Eigen::Quaterniond bq = scene.BodyQuat(box);
+    // The reference pose only while the reference carries the box and the box is off the floor:
+    // a box set down early (it sagged in the hands) is not pressed on through the floor, and a
+    // pushed box is held where it is.
+    const bool on_reference = options_.hand_anchor == "reference" && box_airborne_[k] &&
+                              sim::QueryContacts(scene).box_floor == 0;
+    const Eigen::Vector3d centre =
+        on_reference
+            ? Eigen::Vector3d(box_pos_.row(t).transpose())
+            : Eigen::Vector3d(d->xpos[3 * box], d->xpos[3 * box + 1], d->xpos[3 * box + 2]);
+    const Eigen::Quaterniond bq = on_reference ? box_quat_[k] : scene.BodyQuat(box);
     for (int h = 0; h < 2; ++h) {
       const Eigen::Vector3d local = hands_in_box_[k][static_cast<size_t>(h)];
       Eigen::Vector3d in = -local;
@@ -349,6 +371,13 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   entry.left_contact = out.left_contact;
   entry.right_contact = out.right_contact;
   entry.hand_load = hand_load;
+  {
+    const std::array<Eigen::Vector3d, 2> hands = controller_->HandPositions();
+    if (ref.has_left_hand_target) entry.hand_error = (hands[0] - ref.left_hand_target).norm();
+    if (ref.has_right_hand_target) {
+      entry.hand_error = std::max(entry.hand_error, (hands[1] - ref.right_hand_target).norm());
+    }
+  }
   log_.push_back(entry);
   return out.command;
 }
@@ -360,9 +389,9 @@ namespace dart::tracking {
 nlohmann::json WbcTracker::Diagnostics() const {
   nlohmann::json j;
   if (log_.empty()) return nlohmann::json::object();
-  double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0;
+  double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0, max_hand = 0;
   int no_contact = 0, loaded = 0, sat_joint = -1, saturated_steps = 0;
-  std::vector<double> com_err, res_f, res_m, com_fwd, com_left, cp_fwd, cp_left;
+  std::vector<double> com_err, res_f, res_m, com_fwd, com_left, cp_fwd, cp_left, hand_err;
   std::vector<int> feet, stance, clamped;
   for (const WbcStepLog& e : log_) {
     sum_f += e.residual_force;
@@ -378,6 +407,8 @@ nlohmann::json WbcTracker::Diagnostics() const {
     no_contact += e.contact_points == 0 ? 1 : 0;
     loaded += e.hand_load ? 1 : 0;
     com_err.push_back(e.com_error);
+    hand_err.push_back(e.hand_error);
+    max_hand = std::max(max_hand, e.hand_error);
     com_fwd.push_back(e.com_error_heading.x());
     com_left.push_back(e.com_error_heading.y());
     cp_fwd.push_back(e.cp_error_heading.x());
@@ -398,6 +429,7 @@ nlohmann::json WbcTracker::Diagnostics() const {
   j["mean_residual_moment_nm"] = sum_m / n;
   j["max_residual_moment_nm"] = max_m;
   j["max_com_error_m"] = max_com;
+  j["max_hand_error_m"] = max_hand;  // a holding hand from its target on the box
   j["max_feed_forward_saturation"] = max_sat;
   j["max_feed_forward_saturation_joint"] =
       sat_joint >= 0 ? std::string(robot::kJointNames[static_cast<size_t>(sat_joint)]) : "";
@@ -413,7 +445,8 @@ nlohmann::json WbcTracker::Diagnostics() const {
                    {"com_error_left_m", com_left},
                    {"capture_point_error_forward_m", cp_fwd},
                    {"capture_point_error_left_m", cp_left},
-                   {"zmp_clamped", clamped}};
+                   {"zmp_clamped", clamped},
+                   {"hand_error_m", hand_err}};
   return j;
 }
 

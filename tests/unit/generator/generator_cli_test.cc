@@ -52,18 +52,23 @@ TEST(GeneratorCli, TrainGenerateAttention) {
   EXPECT_TRUE(fs::exists(dir / "gen.pt"));
   EXPECT_GT(fs::file_size(dir / "gen.loss.png"), 1000u);
 
+  // Three clips in batches of two (one batched run of 2, then 1): clip i uses seed + i.
   r = Dart("generate --ckpt " + ckpt +
-               " --task pick_place --goal 0.5,-0.5 --n 2 --max-frames 25 -o " +
+               " --task pick_place --goal 0.5,-0.5 --n 3 --batch 2 --max-frames 25 -o " +
                (dir / "out").string(),
            dir);
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* name : {"gen_000.npz", "gen_001.npz"}) {
+  int index = 0;
+  for (const char* name : {"gen_000.npz", "gen_001.npz", "gen_002.npz"}) {
     const dart::motion::Clip clip = dart::motion::ReadClip(dir / "out" / name);
     EXPECT_EQ(clip.frames(), 25);  // 1 start frame + 3 segments of 8
     EXPECT_TRUE(clip.has_object());
     EXPECT_TRUE(clip.has_bodies());  // forward kinematics for dart eval
     EXPECT_EQ(clip.metadata.at("task"), "pick_place");
+    EXPECT_EQ(clip.metadata.at("generator_seed"), std::to_string(index++));
   }
+  EXPECT_NE(dart::motion::ReadClip(dir / "out" / "gen_000.npz").root_pos,
+            dart::motion::ReadClip(dir / "out" / "gen_001.npz").root_pos);
 
   r = Dart("generator attention --ckpt " + ckpt + " --clips " + demo + " -o " +
                (dir / "att.png").string(),

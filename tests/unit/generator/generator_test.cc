@@ -258,6 +258,58 @@ TEST_F(TrainedGenerator, GeneratesAStitchedClipFromAStartFrame) {
               {"goal dims"});
 }
 
+TEST_F(TrainedGenerator, BatchedSamplingMatchesOneWindowAtATime) {
+  // Three candidates in one DDIM run: each equals its own single run (up to the rounding of
+  // batched float products), keeps its history exactly, and differs from the others.
+  Eigen::VectorXd other = cond_;
+  other.head(2) += Eigen::Vector2d(0.4, -0.3);  // another goal
+  const std::vector<motion::RowMatrix> hists(3, History());
+  const std::vector<Eigen::VectorXd> conds = {cond_, other, cond_};
+  const std::vector<uint64_t> seeds = {5, 6, 7};
+  const std::vector<motion::RowMatrix> batch = gen_->SampleWindows(hists, conds, seeds);
+  ASSERT_EQ(batch.size(), 3u);
+  for (size_t b = 0; b < batch.size(); ++b) {
+    const motion::RowMatrix single = gen_->SampleWindow(hists[b], conds[b], seeds[b]);
+    EXPECT_LT((batch[b] - single).cwiseAbs().maxCoeff(), 1e-4) << "window " << b;
+    EXPECT_EQ(batch[b].topRows(History().rows()), History());
+  }
+  EXPECT_GT((batch[0] - batch[2]).cwiseAbs().maxCoeff(), 1e-3);  // seeds differ
+  EXPECT_GT((batch[0] - batch[1]).cwiseAbs().maxCoeff(), 1e-3);  // goals differ
+  EXPECT_TRUE(gen_->SampleWindows({}, {}, {}).empty());
+  // Split into runs of two windows (sample.max_batch): the same samples.
+  const SampleOptions before = gen_->options().sample;
+  SampleOptions runs_of_two = before;
+  runs_of_two.max_batch = 2;
+  gen_->SetSampleOptions(runs_of_two);
+  const std::vector<motion::RowMatrix> split = gen_->SampleWindows(hists, conds, seeds);
+  gen_->SetSampleOptions(before);
+  ASSERT_EQ(split.size(), 3u);
+  for (size_t b = 0; b < split.size(); ++b) {
+    EXPECT_LT((split[b] - batch[b]).cwiseAbs().maxCoeff(), 1e-4) << "window " << b;
+  }
+  ExpectError([&] { gen_->SampleWindows(hists, conds, {1, 2}); }, {"one condition and one seed"});
+  ExpectError([&] { gen_->SampleWindows({History().topRows(2)}, {cond_}, {1}); },
+              {"history must be", "(window 0)"});
+
+  // Whole clips: GenerateBatch stitches every clip as Generate does alone.
+  const std::vector<Eigen::VectorXd> goals = {Eigen::Vector2d(0.5, 0.0), Eigen::Vector2d(0.2, 0.3)};
+  const std::vector<motion::Clip> starts = {DemoPart(1), DemoPart(6)};
+  const std::vector<motion::Clip> clips = gen_->GenerateBatch(PickPlace(), goals, starts, {3, 4});
+  ASSERT_EQ(clips.size(), 2u);
+  for (size_t b = 0; b < clips.size(); ++b) {
+    const motion::Clip one = gen_->Generate(PickPlace(), goals[b], starts[b], b == 0 ? 3 : 4);
+    ASSERT_EQ(clips[b].frames(), one.frames()) << "clip " << b;
+    EXPECT_LT((clips[b].root_pos - one.root_pos).cwiseAbs().maxCoeff(), 1e-3) << "clip " << b;
+    EXPECT_LT((clips[b].joint_pos - one.joint_pos).cwiseAbs().maxCoeff(), 1e-3) << "clip " << b;
+    EXPECT_EQ(clips[b].metadata.at("generator_seed"), b == 0 ? "3" : "4");
+  }
+  ExpectError(
+      [&] {
+        gen_->GenerateBatch(PickPlace(), goals, {DemoPart(1)}, {3, 4});
+      },
+      {"one start clip and one seed per goal"});
+}
+
 TEST_F(TrainedGenerator, CrossAttentionRowsAreDistributions) {
   const Eigen::MatrixXd a = gen_->GroupCrossAttention(window_.features, cond_);
   ASSERT_EQ(a.rows(), 2);  // joints, root_tilt6d

@@ -37,22 +37,35 @@ TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
   EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 1.0);
 }
 
-// Hand-off: both seeds tracked to the end, the box lifted from the floor to the goal height.
+// Hand-off: both seeds tracked to the end, the box lifted from the floor towards the goal
+// height, with fitness near tau_f (0.48 and 0.515 in docs/seeds.md).
 TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(i);
     const tracking::EvalReport r = Track("handoff", i);
     EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-    EXPECT_GT(r.errors.box_max_lift, 0.4);
+    EXPECT_GT(r.errors.box_max_lift, 0.5);
+    EXPECT_GT(r.fitness.fitness, 0.4);
   }
 }
 
-// Pick-and-place: the first seed is carried to the end and put down near its place.
-TEST(SeedTracking, PickPlaceSeedIsCarriedToTheEnd) {
-  const tracking::EvalReport r = Track("pick_place", 0);
-  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-  EXPECT_GT(r.errors.box_max_lift, 0.3);
-  EXPECT_LT(r.errors.box_final_error, 0.3);
+// Pick-and-place: every seed is carried to the end and put down near its place (the grip at
+// the box centre and the hands anchored on the reference box while it is carried).
+TEST(SeedTracking, PickPlaceSeedsAreCarriedToTheEnd) {
+  for (size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i);
+    const tracking::EvalReport r = Track("pick_place", i);
+    EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+    EXPECT_GT(r.errors.box_max_lift, 0.4);
+    EXPECT_LT(r.errors.box_final_error, 0.25);
+  }
+}
+
+// The same seed with the hands on the box where it actually is (hand_anchor: box, the option
+// before): the box sags in the hands and the robot falls.
+TEST(SeedTracking, PickPlaceFallsWithTheHandsAnchoredOnTheActualBox) {
+  const tracking::EvalReport r = Track("pick_place", 1, "hand_anchor: box");
+  EXPECT_FALSE(r.rollout.completed);
 }
 
 // Kick: the robot stays up and its foot meets the box; the first seed clears tau_f = 0.5.

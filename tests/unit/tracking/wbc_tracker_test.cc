@@ -219,12 +219,26 @@ TEST(WbcTracker, TracksTheDemoToTheEndCarryingTheBox) {
   const EvalReport report = EvaluateReference(*task, wbc, demo, fit);
   EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
   EXPECT_FALSE(report.rollout.fell);
-  // Held for most of the demo and lifted; measured (2026-12-13): 0.54 m lift, box 0.30 m from
-  // the demo's on average, set down 0.49 m from where the demo sets it.
+  // Held for most of the demo and lifted; measured (2026-12-14, hand_anchor: reference): 0.57 m
+  // lift, box 0.09 m from the demo's on average, set down 0.04 m from where the demo sets it.
   EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 100);
   EXPECT_GT(report.errors.box_max_lift, 0.3);
-  EXPECT_LT(report.errors.box_mean, 0.4);
-  EXPECT_LT(report.errors.box_final_error, 0.6);
+  EXPECT_LT(report.errors.box_mean, 0.15);
+  EXPECT_LT(report.errors.box_final_error, 0.15);
+  // The holding hands stay near their targets on the box (measured at most 0.16 m).
+  const double hand_max = report.tracker_diagnostics["max_hand_error_m"].get<double>();
+  EXPECT_GT(hand_max, 0.0);
+  EXPECT_LT(hand_max, 0.25);
+  EXPECT_EQ(report.tracker_diagnostics["per_step"]["hand_error_m"].size(),
+            report.tracker_diagnostics["steps"].get<size_t>());
+
+  // With the hands on the box where it actually is (the old behaviour) the box ends far from
+  // where the demo sets it down (measured 0.49 m): following a sagging box lets it sag.
+  WbcTracker actual(WbcTrackerOptions::FromConfig(
+      Config::Parse("start_filtered: false\nhand_anchor: box\n", "<test>")));
+  const EvalReport on_box = EvaluateReference(*task, actual, demo, fit);
+  EXPECT_GT(on_box.errors.box_final_error, 0.3);
+  EXPECT_GT(on_box.errors.box_mean, 2.0 * report.errors.box_mean);
 }
 
 // The bar: the first 10 s of the LAFAN1 walk in ../shared, filtered and tracked to the end

@@ -87,6 +87,15 @@ class Generator {
                                  uint64_t seed, std::optional<double> guidance = {},
                                  bool unconditional = false) const;
 
+  // A batch of windows in one DDIM run (the batch dimension through every denoiser call): window
+  // b from histories[b], conditions[b] and seeds[b], as SampleWindow gives it alone (up to
+  // float rounding of the batched products). Throws unless the three have the same size.
+  std::vector<motion::RowMatrix> SampleWindows(const std::vector<motion::RowMatrix>& histories,
+                                               const std::vector<Eigen::VectorXd>& conditions,
+                                               const std::vector<uint64_t>& seeds,
+                                               std::optional<double> guidance = {},
+                                               bool unconditional = false) const;
+
   // A whole clip for `goal`, autoregressively: the first segment's history repeats the first
   // frame of `start` (or `start`'s last h frames when it has at least h: the clip continues it),
   // each next segment is conditioned on the last h frames so far, until |achieved - goal| <=
@@ -95,6 +104,14 @@ class Generator {
   motion::Clip Generate(const tasks::Task& task, const Eigen::VectorXd& goal,
                         const motion::Clip& start, uint64_t seed,
                         std::optional<double> guidance = {}) const;
+  // Clips for several goals at once (clip b: goals[b], starts[b], seeds[b], as Generate gives
+  // it): each stitching round samples the next segment of every unfinished clip in one batched
+  // DDIM run (SampleWindows).
+  std::vector<motion::Clip> GenerateBatch(const tasks::Task& task,
+                                          const std::vector<Eigen::VectorXd>& goals,
+                                          const std::vector<motion::Clip>& starts,
+                                          const std::vector<uint64_t>& seeds,
+                                          std::optional<double> guidance = {}) const;
 
   // The denoiser on one window (training weights unless `ema`): noisy normalised features
   // [rows, dim], per-token levels [rows, groups], the condition; returns x0 [rows, dim].

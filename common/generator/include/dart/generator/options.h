@@ -47,6 +47,10 @@ struct SampleOptions {
   int max_frames = 1500;        // length limit of a stitched clip
   double goal_tolerance = 0.1;  // stop once |achieved - goal| (task units) is below this
   int min_segments = 1;
+  // Windows per batched denoiser call: SampleWindows splits larger batches into runs of this
+  // many. On the CPU larger ones are slower per window (glibc maps every big temporary afresh:
+  // docs/generator.md "Speed"); a GPU wants far more.
+  int max_batch = 8;
 };
 
 struct GeneratorOptions {

@@ -50,9 +50,11 @@ struct SeedIkOptions {
 
 // The robot and the box.
 struct BodyOptions {
-  double crouch = 0.10;        // m, CoM lowered for reaching the box on the floor
-  double push_crouch = 0.08;   // m, CoM lowered while pushing
-  double grasp_height = 0.28;  // m above the floor: hands on the side faces at this height
+  double crouch = 0.10;       // m, CoM lowered for reaching the box on the floor
+  double push_crouch = 0.08;  // m, CoM lowered while pushing
+  // m above the floor: hands on the side faces at this height (the box centre's: no gravity
+  // torque about the line between the palms)
+  double grasp_height = 0.15;
   double push_height = 0.28;   // m above the floor: hands on the rear face at this height
   double push_spread = 0.09;   // m, hands this far left / right of the rear face's centre
   double hand_offset = 0.0;    // m, palm site outside the face (hand half-thickness - squeeze)
@@ -75,6 +77,9 @@ struct ScriptOptions {
   double lower = 1.4;         // s, box back to the floor
   double release = 1.0;       // s, hands off the box and back up
   double push_release = 0.7;  // s, push: hands off the rear face and back up
+  // s, pick-and-place: the carry walk starts this long before the lift ends, and the lowering
+  // this long before the walk ends (at most lift and lower)
+  double carry_overlap = 0.7;
   double settle = 0.5;        // s, still at the end
   double present_hold = 1.0;  // s, hand-off: box held at the goal at the end
   // Kick: the right foot swings back, strikes the rear face, returns; the box then slides to

@@ -42,6 +42,11 @@ struct WbcTrackerOptions {
   // While the reference holds the box, the hands are driven to their reference places relative
   // to the box where it actually is, pressed this much further into it (m).
   double grip_depth = 0.02;
+  // Where those places are taken from: "box" (the box where it actually is: a box that slid or
+  // dropped is still gripped) or "reference" (the box where the reference has it, while the
+  // reference carries it and it is off the floor: hands that carry a sagging or tilting box lift
+  // it back to its reference pose; where the box is otherwise).
+  std::string hand_anchor = "reference";
   // Correct the reference with the dynamics filter (docs/filter.md) before tracking it; the
   // rollout is still scored against the reference as given. filter_config: a YAML file (under
   // configs/ when relative) with the filter's options.
@@ -53,7 +58,8 @@ struct WbcTrackerOptions {
   filter::FilterOptions filter_options;  // read from filter_config
 
   // Keys: every WbcOptions key plus acceleration_window, stance_height, stance_speed,
-  // load_ramp, hand_loads, grip_force, grip_depth, filter, filter_config, start_filtered.
+  // load_ramp, hand_loads, grip_force, grip_depth, hand_anchor, filter, filter_config,
+  // start_filtered.
   static WbcTrackerOptions FromConfig(const Config& section);
 };
 
@@ -73,6 +79,7 @@ struct WbcStepLog {
   bool zmp_clamped = false;  // the balance law wanted a ZMP outside the support
   bool left_contact = false, right_contact = false;  // soles used as contacts
   bool hand_load = false;                            // box load applied on the hands
+  double hand_error = 0.0;  // m, the farther hand from its box target (0: no targets)
 };
 
 class WbcTracker : public Tracker {
@@ -105,6 +112,9 @@ class WbcTracker : public Tracker {
   motion::RowMatrix box_acc_;  // T x 3 (empty without an object)
   // Per frame: the reference hands (geom centres) in the reference box's frame.
   std::vector<std::array<Eigen::Vector3d, 2>> hands_in_box_;
+  motion::RowMatrix box_pos_;                 // T x 3: the reference box centre
+  std::vector<Eigen::Quaterniond> box_quat_;  // per frame: the reference box orientation
+  std::vector<bool> box_airborne_;            // per frame: the reference box off the floor
   double box_mass_ = 0.0;
   std::vector<WbcStepLog> log_;
   motion::Clip tracked_;
