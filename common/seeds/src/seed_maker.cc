@@ -493,6 +493,29 @@ void KickScript(const Context& c, Authored& a, const ComPath&) {
   };
 }
 
+// The opening of the scripts that pick the box up from the floor (pick-and-place, hand-off):
+// the robot at the origin facing +x, the box `reach + approach` ahead; stand, approach, reach,
+// grip. Returns the box's floor position (xy) and the reach and lift start times.
+struct PickUp {
+  Eigen::Vector2d box;
+  double t_reach = 0, t_lift = 0;
+};
+
+PickUp BeginPickUp(const Context& c, Authored& a) {
+  const auto& sc = c.o.script;
+  PickUp p;
+  p.box = Eigen::Vector2d(c.o.body.reach + sc.approach, 0.0);
+  a.gait = NewGait(c, Eigen::Vector2d::Zero(), 0.0);
+  Gait& g = *a.gait;
+  g.Stand(sc.stand, "stand");
+  if (sc.approach > 0) g.Walk(Eigen::Vector2d(sc.approach, 0), "approach");
+  p.t_reach = g.t();
+  g.Stand(sc.reach, "reach");
+  g.Stand(sc.grip, "grip");
+  p.t_lift = g.t();
+  return p;
+}
+
 // Pick-and-place: the robot walks up to the box, crouches, palms on the side faces, lifts it,
 // carries it by the goal displacement (sideways steps at the start heading), puts it down,
 // releases and stands up.
@@ -500,15 +523,10 @@ void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
   const auto& sc = c.o.script;
   const auto& b = c.o.body;
   const Eigen::Vector2d disp = c.goal.head<2>();  // start heading = world x
-  const Eigen::Vector2d p0(b.reach + sc.approach, 0.0);
-  a.gait = NewGait(c, Eigen::Vector2d::Zero(), 0.0);
+  const PickUp pick = BeginPickUp(c, a);
+  const Eigen::Vector2d p0 = pick.box;
+  const double t_reach = pick.t_reach, t_lift = pick.t_lift;
   Gait& g = *a.gait;
-  g.Stand(sc.stand, "stand");
-  if (sc.approach > 0) g.Walk(Eigen::Vector2d(sc.approach, 0), "approach");
-  const double t_reach = g.t();
-  g.Stand(sc.reach, "reach");
-  g.Stand(sc.grip, "grip");
-  const double t_lift = g.t();
   // The carry walk starts `carry_overlap` before the lift ends (its first weight shift while the
   // box still rises) and the lowering starts as long before the walk ends.
   const double overlap = std::min({sc.carry_overlap, sc.lift, sc.lower});
@@ -559,15 +577,10 @@ void HandoffScript(const Context& c, Authored& a, const ComPath& com) {
   const auto& sc = c.o.script;
   const auto& b = c.o.body;
   const double height = c.goal[0], distance = c.goal[1];
-  const Eigen::Vector2d p0(b.reach + sc.approach, 0.0);
-  a.gait = NewGait(c, Eigen::Vector2d::Zero(), 0.0);
+  const PickUp pick = BeginPickUp(c, a);
+  const Eigen::Vector2d p0 = pick.box;
+  const double t_reach = pick.t_reach, t_lift = pick.t_lift;
   Gait& g = *a.gait;
-  g.Stand(sc.stand, "stand");
-  if (sc.approach > 0) g.Walk(Eigen::Vector2d(sc.approach, 0), "approach");
-  const double t_reach = g.t();
-  g.Stand(sc.reach, "reach");
-  g.Stand(sc.grip, "grip");
-  const double t_lift = g.t();
   g.Stand(sc.lift, "lift");
   const double t_present = g.t();
   g.Stand(sc.present_hold, "present");
