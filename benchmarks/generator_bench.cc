@@ -16,6 +16,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
+#include <optional>
 
 #include "dart/core/paths.h"
 #include "dart/generator/generator.h"
@@ -53,6 +55,24 @@ gen::GeneratorOptions BenchOptions() {
   return o;
 }
 
+// What both generator benchmarks start from: the shared demo, its task and the robot's feature
+// codec; nullopt (the benchmark skipped) when the demo is not there.
+struct BenchInputs {
+  dart::motion::Clip clip;
+  std::unique_ptr<dart::tasks::Task> task;
+  dart::motion::FrameFeatures codec;
+};
+
+std::optional<BenchInputs> LoadInputs(benchmark::State& state) {
+  if (!std::filesystem::exists(DemoPath())) {
+    state.SkipWithError("shared demo not found");
+    return std::nullopt;
+  }
+  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  return BenchInputs{dart::motion::ReadClip(DemoPath()), dart::tasks::LoadTask("pick_place"),
+                     dart::motion::FrameFeatures::FromJointTable(robot.joints())};
+}
+
 void BM_MatmulGflops(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(MatmulGflops());
   state.counters["GFLOP/s"] = MatmulGflops();
@@ -60,16 +80,13 @@ void BM_MatmulGflops(benchmark::State& state) {
 BENCHMARK(BM_MatmulGflops)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_TrainTokens(benchmark::State& state) {
-  if (!std::filesystem::exists(DemoPath())) {
-    state.SkipWithError("shared demo not found");
-    return;
-  }
-  const dart::motion::Clip clip = dart::motion::ReadClip(DemoPath());
-  const auto task = dart::tasks::LoadTask("pick_place");
-  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  const std::optional<BenchInputs> in = LoadInputs(state);
+  if (!in) return;
+  const dart::motion::Clip& clip = in->clip;
+  const dart::tasks::Task* task = in->task.get();
   const gen::GeneratorOptions o = BenchOptions();
   const double o_rows = o.history + o.horizon;
-  gen::Generator g(o, dart::motion::FrameFeatures::FromJointTable(robot.joints()), *task);
+  gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);  // warm-up (and the statistics)
   int64_t tokens = 0;
   double seconds = 0.0;
@@ -88,18 +105,15 @@ void BM_TrainTokens(benchmark::State& state) {
 BENCHMARK(BM_TrainTokens)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_SampleDdim10(benchmark::State& state) {
-  if (!std::filesystem::exists(DemoPath())) {
-    state.SkipWithError("shared demo not found");
-    return;
-  }
-  const dart::motion::Clip clip = dart::motion::ReadClip(DemoPath());
-  const auto task = dart::tasks::LoadTask("pick_place");
-  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
+  const std::optional<BenchInputs> in = LoadInputs(state);
+  if (!in) return;
+  const dart::motion::Clip& clip = in->clip;
+  const dart::tasks::Task* task = in->task.get();
   gen::GeneratorOptions o = BenchOptions();
   o.train.steps = 1;
   // state.range(1): windows per denoiser call (sample.max_batch); 0 = the default.
   if (state.range(1) > 0) o.sample.max_batch = static_cast<int>(state.range(1));
-  gen::Generator g(o, dart::motion::FrameFeatures::FromJointTable(robot.joints()), *task);
+  gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);
   const auto windows = dart::motion::SegmentClip(clip, g.codec(), o.TrainWindows());
   const auto& w = windows[windows.size() / 2];

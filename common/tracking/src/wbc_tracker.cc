@@ -263,7 +263,10 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
   const int t = std::clamp(frame, 0, static_cast<int>(refs_.size()) - 1);
   control::WbcReference ref = refs_[static_cast<size_t>(t)];
   const auto k = static_cast<size_t>(t);
-  if (hands_on_box_[k] && scene.has_box()) {
+  // The physics contacts of this step, queried once while the reference holds the box.
+  const bool holding = hands_on_box_[k] && scene.has_box();
+  const sim::ContactSummary contacts = holding ? sim::QueryContacts(scene) : sim::ContactSummary{};
+  if (holding) {
     // Hands to their places on the box (where it actually is, or where the reference has it),
     // pressed into it.
     const mjData* d = scene.data();
@@ -271,8 +274,8 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
     // The reference pose only while the reference carries the box and the box is off the floor:
     // a box set down early (it sagged in the hands) is not pressed on through the floor, and a
     // pushed box is held where it is.
-    const bool on_reference = options_.hand_anchor == "reference" && box_airborne_[k] &&
-                              sim::QueryContacts(scene).box_floor == 0;
+    const bool on_reference =
+        options_.hand_anchor == "reference" && box_airborne_[k] && contacts.box_floor == 0;
     const Eigen::Vector3d centre =
         on_reference
             ? Eigen::Vector3d(box_pos_.row(t).transpose())
@@ -319,9 +322,8 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
       (left ? ref.left_hand_force : ref.right_hand_force) += f;
     }
   }
-  if (options_.hand_loads && options_.hand_forces == "model" && hands_on_box_[k] &&
-      scene.has_box()) {
-    const sim::ContactSummary c = sim::QueryContacts(scene);
+  if (options_.hand_loads && options_.hand_forces == "model" && holding) {
+    const sim::ContactSummary& c = contacts;
     if (c.both_hands_box()) {
       const mjData* d = scene.data();
       const int box = scene.ids().box_body;
