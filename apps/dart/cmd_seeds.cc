@@ -2,10 +2,14 @@
 // task (docs/seeds.md), one .npz per goal (defaults: configs/seeds/default.yaml goals).
 // dart seeds check DIR|CLIP... [--json]: the checks of seed clips (foot sliding, penetration,
 // joint limits, hands on the box, box airborne without support, feasibility).
+// dart seeds panel --task T [--distances ..] [--angles ..|--heights ..] [--config F]
+// [--tracker-config Y] [-o DIR] [--json]: seeds made for a grid of goals across the seed range
+// and each tracked in MuJoCo (KF -> DF): how robust a seed configuration is, beyond its defaults.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,12 +17,18 @@
 #include <vector>
 
 #include "commands.h"
+#include "dart/core/config.h"
 #include "dart/core/error.h"
+#include "dart/core/paths.h"
+#include "dart/core/progress.h"
+#include "dart/fitness/fitness_function.h"
 #include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_check.h"
 #include "dart/seeds/seed_maker.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
+#include "dart/tracking/tracker.h"
 
 namespace dart::cli {
 namespace {
@@ -27,6 +37,12 @@ struct MakeArgs {
   std::string task, config, output;
   std::vector<std::string> goals;
   bool json = false;
+};
+
+struct PanelArgs {
+  std::string task, config, tracker = "wbc", tracker_config, fitness_config, output;
+  std::vector<double> distances, angles, heights;
+  bool json = false, no_progress = false;
 };
 
 struct CheckArgs {
@@ -136,6 +152,162 @@ void RunCheck(const CheckArgs& a) {
   if (!all_ok) Fail("dart seeds check: some clips exceed the seed thresholds");
 }
 
+// n values evenly spaced over [lo, hi], each 1% of the span inside it (goals on the seed range's
+// boundary are rejected by rounding).
+std::vector<double> Spread(double lo, double hi, int n) {
+  const double m = 0.01 * (hi - lo);
+  std::vector<double> v;
+  v.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    v.push_back(n == 1 ? 0.5 * (lo + hi) : lo + m + (hi - lo - 2 * m) * i / (n - 1));
+  }
+  return v;
+}
+
+void RunPanel(const PanelArgs& a) {
+  const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a.task);
+  seeds::SeedOptions options = seeds::SeedOptions::Load(a.config);
+  const tasks::SeedRange& range = task->spec().seed;
+  // The grid, as the default goals of a copy of the options (the same conversion to the task's
+  // goal axes as the defaults).
+  std::vector<Eigen::Vector2d> grid;
+  if (a.task == "handoff") {
+    if (!a.angles.empty()) {
+      Fail("dart seeds panel: --angles is for push, kick and pick_place");
+    }
+    const std::vector<double> h =
+        a.heights.empty() ? Spread(range.min[0], range.max[0], 3) : a.heights;
+    const std::vector<double> d =
+        a.distances.empty() ? Spread(range.min[1], range.max[1], 3) : a.distances;
+    for (double x : h) {
+      for (double y : d) {
+        grid.emplace_back(x, y);
+      }
+    }
+    options.goals.handoff = grid;
+  } else {
+    if (!a.heights.empty()) {
+      Fail("dart seeds panel: --heights is for the hand-off");
+    }
+    const std::vector<double> d =
+        a.distances.empty() ? Spread(range.distance_min, range.distance_max, 6) : a.distances;
+    const std::vector<double> ang = a.angles.empty() ? std::vector<double>{-25, 0, 25} : a.angles;
+    for (double x : d) {
+      for (double y : ang) {
+        grid.emplace_back(x, y);
+      }
+    }
+    if (a.task == "push") {
+      options.goals.push = grid;
+    }
+    if (a.task == "kick") {
+      options.goals.kick = grid;
+    }
+    if (a.task == "pick_place") {
+      options.goals.pick_place = grid;
+    }
+  }
+  const std::vector<Eigen::VectorXd> goals = seeds::DefaultSeedGoals(*task, options);
+  for (const auto& g : goals) {  // every bad goal before work
+    seeds::RequireSeedGoal(*task, g);
+  }
+  const std::unique_ptr<tracking::Tracker> tracker =
+      a.tracker_config.empty() ? tracking::MakeTracker(a.tracker)
+                               : tracking::MakeTracker(a.tracker, Config::Load(a.tracker_config));
+  const fitness::FitnessFunction fit(fitness::FitnessOptions::Load(
+      a.fitness_config.empty() ? ConfigPath("fitness/default.yaml").string() : a.fitness_config));
+  const robot::RobotModel robot = robot::RobotModel::Load();
+
+  nlohmann::json rows = nlohmann::json::array();
+  int made = 0, completed = 0, elite = 0;
+  double fitness_sum = 0, duration_sum = 0, duration_min = 1e9, duration_max = 0;
+  Progress progress(fmt::format("panel {}", a.task), static_cast<int64_t>(goals.size()),
+                    !a.no_progress && !a.json);
+  std::vector<seeds::Seed> kept;
+  for (size_t i = 0; i < goals.size(); ++i) {
+    std::vector<double> g(goals[i].data(), goals[i].data() + goals[i].size());
+    nlohmann::json row = {{"goal", g}};
+    try {
+      seeds::Seed seed = seeds::MakeSeed(*task, goals[i], robot, options, static_cast<int>(i));
+      const tracking::EvalReport r = tracking::EvaluateReference(*task, *tracker, seed.clip, fit);
+      ++made;
+      completed += r.rollout.completed ? 1 : 0;
+      elite += r.fitness.elite ? 1 : 0;
+      fitness_sum += r.fitness.fitness;
+      const double duration = seed.clip.duration();
+      duration_sum += duration;
+      duration_min = std::min(duration_min, duration);
+      duration_max = std::max(duration_max, duration);
+      row["seed"] = seed.name;
+      row["duration_s"] = duration;
+      row["completed"] = r.rollout.completed;
+      row["tracked_s"] = r.rollout.tracked_duration;
+      row["reason"] = r.rollout.reason;
+      row["fitness"] = r.fitness.fitness;
+      row["elite"] = r.fitness.elite;
+      if (r.errors.has_box) {
+        row["box_final_error_m"] = r.errors.box_final_error;
+      }
+      if (!a.output.empty()) {
+        kept.push_back(std::move(seed));
+      }
+    } catch (const Error& e) {
+      row["error"] = e.what();  // a goal the script cannot author: reported, the panel goes on
+    }
+    rows.push_back(row);
+    progress.Tick();
+  }
+  progress.Done();
+  const int n = static_cast<int>(goals.size());
+  nlohmann::json summary = {{"goals", n},
+                            {"made", made},
+                            {"completed", completed},
+                            {"elite", elite},
+                            {"mean_fitness", made > 0 ? fitness_sum / made : 0.0},
+                            {"duration_min_s", made > 0 ? duration_min : 0.0},
+                            {"duration_max_s", made > 0 ? duration_max : 0.0},
+                            {"duration_mean_s", made > 0 ? duration_sum / made : 0.0}};
+  const nlohmann::json report = {
+      {"task", a.task},
+      {"config", a.config.empty() ? "configs/seeds/default.yaml" : a.config},
+      {"tracker", a.tracker},
+      {"tracker_config", a.tracker_config},
+      {"tau_f", fit.options().tau_f},
+      {"rows", rows},
+      {"summary", summary}};
+  if (!a.output.empty()) {
+    seeds::WriteSeeds(kept, a.output);
+    std::ofstream(std::filesystem::path(a.output) / "panel.json") << report.dump(2) << "\n";
+  }
+  if (a.json) {
+    fmt::print("{}\n", report.dump(2));
+    return;
+  }
+  fmt::print("{:<18} {:>8} {:>10} {:>8} {:>6} {:>9}  {}\n", "goal", "clip_s", "tracked_s",
+             "fitness", "elite", "box_err", "outcome");
+  for (const auto& row : rows) {
+    const std::vector<double> g = row["goal"];
+    const std::string goal = fmt::format("{:.3f}", fmt::join(g, ","));
+    if (row.contains("error")) {
+      fmt::print("{:<18} not made: {}\n", goal, row["error"].get<std::string>());
+      continue;
+    }
+    fmt::print("{:<18} {:>8.2f} {:>10.2f} {:>8.3f} {:>6} {:>9}  {}\n", goal,
+               row["duration_s"].get<double>(), row["tracked_s"].get<double>(),
+               row["fitness"].get<double>(), row["elite"].get<bool>() ? "yes" : "no",
+               row.contains("box_final_error_m")
+                   ? fmt::format("{:.3f}", row["box_final_error_m"].get<double>())
+                   : "-",
+               row["completed"].get<bool>() ? "to the end" : row["reason"].get<std::string>());
+  }
+  fmt::print(
+      "{}: {} goals, {} made, {} tracked to the end, {} elite (fitness >= {}), mean fitness "
+      "{:.3f}, clips {:.2f}-{:.2f} s (mean {:.2f})\n",
+      a.task, n, made, completed, elite, fit.options().tau_f, summary["mean_fitness"].get<double>(),
+      summary["duration_min_s"].get<double>(), summary["duration_max_s"].get<double>(),
+      summary["duration_mean_s"].get<double>());
+}
+
 }  // namespace
 
 void AddSeedsCommands(CLI::App& app) {
@@ -158,6 +330,31 @@ void AddSeedsCommands(CLI::App& app) {
   c->add_option("--task", check->task, "Task of the clips (default: the clip's metadata)");
   c->add_flag("--json", check->json, "Print the checks as JSON");
   c->callback([check] { RunCheck(*check); });
+
+  auto panel = std::make_shared<PanelArgs>();
+  auto* p = seeds->add_subcommand(
+      "panel", "Make seeds for a grid of goals over the seed range and track each (KF -> DF)");
+  p->add_option("--task", panel->task, "push | kick | handoff | pick_place")->required();
+  p->add_option("--distances", panel->distances,
+                "Goal distances from the seed origin, m (hand-off: presenting distances; "
+                "default: 6 across the seed range, 3 for the hand-off)")
+      ->delimiter(',');
+  p->add_option("--angles", panel->angles,
+                "Goal angles, deg (push, kick, pick_place; default -25,0,25)")
+      ->delimiter(',');
+  p->add_option("--heights", panel->heights,
+                "Hand-off goal heights, m (default: 3 across the seed range)")
+      ->delimiter(',');
+  p->add_option("--config", panel->config, "Seed options (default configs/seeds/default.yaml)");
+  p->add_option("--tracker", panel->tracker, "Tracker (docs/control.md)");
+  p->add_option("--tracker-config", panel->tracker_config,
+                "YAML with the tracker's options (dart run uses hand_forces: measured for pushes)");
+  p->add_option("--fitness-config", panel->fitness_config,
+                "Fitness YAML (default configs/fitness/default.yaml)");
+  p->add_option("-o,--output", panel->output, "Write the seed clips and panel.json here");
+  p->add_flag("--json", panel->json, "Print the panel as JSON");
+  p->add_flag("--no-progress", panel->no_progress, "No progress bar");
+  p->callback([panel] { RunPanel(*panel); });
 }
 
 }  // namespace dart::cli

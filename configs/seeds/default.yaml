@@ -10,9 +10,9 @@ gait:                   # footsteps + ZMP preview control (common/balance) for t
   step_length: 0.3      # m, largest advance of the gait centre per step (swing sole ahead of stance)
   step_width: 0.0       # m, lateral distance between the soles; 0 = as in the model's default pose
   double_support: 0.15  # s, the ZMP moves from one sole to the next
-  single_support: 0.4   # s, one foot swings
+  single_support: 0.35  # s, one foot swings
   swing_height: 0.05    # m, swing-sole clearance (half-sine profile)
-  weight_shift: 0.4     # s, ZMP from the middle of the feet to the first stance sole and back
+  weight_shift: 0.3     # s, ZMP from the middle of the feet to the first stance sole and back
   preview_time: 1.6     # s, preview window of the preview controller
 
 ik:                     # whole-body IK per frame (common/kinematics): weights and tolerances
@@ -50,12 +50,12 @@ body:                   # robot and box geometry of the scripts
   pregrasp: 0.08        # m, palms this far outside the face half-way in / out (no cutting through the box)
 
 script:                 # phase durations (s) and distances (m)
-  stand: 0.3            # s, still at the start
+  stand: 0.2            # s, still at the start
   approach: 0.0         # m walked to the box before reaching (0 = none)
-  reach: 1.0            # s, crouch, palms to the box
+  reach: 0.8            # s, crouch, palms to the box
   grip: 0.2             # s, palms held on the box before it moves
-  lift: 1.0             # s, box from the floor to the carry / presenting pose
-  lower: 1.4            # s, box back down to the floor
+  lift: 0.8             # s, box from the floor to the carry / presenting pose
+  lower: 1.0            # s, box back down to the floor
   release: 1.0          # s, palms off the box, stand up
   push_release: 0.7     # s, push: palms off the rear face, stand up
   carry_overlap: 0.7    # s, pick-and-place: the carry walk starts this long before the lift ends, the lowering as long before the walk ends
@@ -70,6 +70,17 @@ script:                 # phase durations (s) and distances (m)
   kick_standoff: 0.06   # m, toe to the box's rear face in the kicking stance
   kick_foot_yaw: 1.3    # rad, the kicking sole turns toes-out (side-foot kick: its inner side hits)
   kick_depth: 0.02      # m, the strike key lies this far inside the rear face (box starts on contact)
+
+tasks:                  # per-task overrides of any gait / body / script key above; they win over
+                        # the shared keys. These are built in (the code's defaults):
+  push:
+    body: {lean: 0.02}  # less forward lean: margin when the palms leave the rear face
+  kick:                 # the kick and the hand-off do not walk: the slower pace of the first
+    gait: {weight_shift: 0.4}       # seeds, with which their fitness is higher (docs/seeds.md)
+    script: {stand: 0.3}
+  handoff:
+    gait: {weight_shift: 0.4, single_support: 0.4}
+    script: {stand: 0.3, reach: 1.0, lift: 1.0}
 
 goals:                  # the default seed goals of `dart seeds make` without --goal
   push:       {distance: [1.0, 1.33, 1.67, 2.0], angle_deg: [20, -30, 10, -15]}  # from seed.origin

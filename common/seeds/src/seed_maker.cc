@@ -883,7 +883,7 @@ motion::Clip Finish(const tasks::Task& task, const robot::RobotModel& robot,
 }  // namespace
 
 const std::vector<std::string>& SeedTaskNames() {
-  static const std::vector<std::string> names = {"push", "kick", "handoff", "pick_place"};
+  static const std::vector<std::string> names(kSeedTasks.begin(), kSeedTasks.end());
   return names;
 }
 
@@ -935,8 +935,9 @@ void RequireSeedGoal(const tasks::Task& task, const Eigen::VectorXd& goal) {
 }
 
 Seed MakeSeed(const tasks::Task& task, const Eigen::VectorXd& goal, const robot::RobotModel& robot,
-              const SeedOptions& options, int index) {
+              const SeedOptions& shared_options, int index) {
   const auto start = std::chrono::steady_clock::now();
+  const SeedOptions options = shared_options.ForTask(task.name());
   const ScriptFn script = FindScript(task.name());
   RequireSeedGoal(task, goal);
   if (!task.spec().box) Fail("task {}: has no box; seeds need one", task.name());

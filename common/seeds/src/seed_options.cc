@@ -1,5 +1,9 @@
 #include "dart/seeds/seed_options.h"
 
+#include <fmt/ranges.h>
+
+#include <algorithm>
+
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 
@@ -28,6 +32,74 @@ std::vector<Eigen::Vector2d> Polar(std::initializer_list<std::pair<double, doubl
   return out;
 }
 
+// The built-in per-task overrides (configs/seeds/default.yaml shows them under `tasks`): pushes
+// lean less (more forward margin when the hands leave the box); the kick and the hand-off, which
+// do not walk, keep the slower pace of the first seeds (with the walking tasks' faster one
+// their fitness drops: docs/seeds.md, the panels).
+constexpr const char* kTaskDefaults = R"(
+push: {body: {lean: 0.02}}
+kick: {gait: {weight_shift: 0.4}, script: {stand: 0.3}}
+handoff:
+  gait: {weight_shift: 0.4, single_support: 0.4}
+  script: {stand: 0.3, reach: 1.0, lift: 1.0}
+)";
+
+// The gait, body and script keys of a section (the shared ones, or a task's overrides), with
+// the values already in the options as defaults.
+void ReadGait(const Config& g, GaitOptions& ga) {
+  ga.step_length = g.GetDouble("step_length", ga.step_length, Range::Between(0.02, 0.6));
+  ga.step_width = g.GetDouble("step_width", ga.step_width, Range::Between(0.0, 0.5));
+  ga.double_support = g.GetDouble("double_support", ga.double_support, Range::Between(0.02, 2));
+  ga.single_support = g.GetDouble("single_support", ga.single_support, Range::Between(0.1, 3));
+  ga.swing_height = g.GetDouble("swing_height", ga.swing_height, Range::Between(0.0, 0.3));
+  ga.weight_shift = g.GetDouble("weight_shift", ga.weight_shift, Range::Between(0.02, 3));
+  ga.preview_time = g.GetDouble("preview_time", ga.preview_time, Range::Between(0.1, 5));
+}
+
+void ReadBody(const Config& b, BodyOptions& bo) {
+  bo.crouch = b.GetDouble("crouch", bo.crouch, Range::Between(0, 0.5));
+  bo.push_crouch = b.GetDouble("push_crouch", bo.push_crouch, Range::Between(0, 0.5));
+  bo.grasp_height = b.GetDouble("grasp_height", bo.grasp_height, Range::Between(0, 3));
+  bo.push_height = b.GetDouble("push_height", bo.push_height, Range::Between(0, 3));
+  bo.push_spread = b.GetDouble("push_spread", bo.push_spread, Range::Between(0, 0.5));
+  bo.hand_offset = b.GetDouble("hand_offset", bo.hand_offset, Range::Between(-0.1, 0.1));
+  bo.reach = b.GetDouble("reach", bo.reach, Range::Between(0.1, 3));
+  bo.carry_height = b.GetDouble("carry_height", bo.carry_height, Range::Between(0.1, 3));
+  bo.carry_reach = b.GetDouble("carry_reach", bo.carry_reach, Range::Between(0.1, 3));
+  bo.lean = b.GetDouble("lean", bo.lean, Range::Between(-0.1, 0.1));
+  bo.hinge = b.GetDouble("hinge", bo.hinge, Range::Between(0, 1.5));
+  bo.push_hinge = b.GetDouble("push_hinge", bo.push_hinge, Range::Between(0, 1.5));
+  bo.pregrasp = b.GetDouble("pregrasp", bo.pregrasp, Range::Between(0, 0.5));
+}
+
+void ReadScript(const Config& s, ScriptOptions& sc) {
+  auto dur = [&](const char* key, double& v) { v = s.GetDouble(key, v, Range::Between(0, 20)); };
+  dur("stand", sc.stand);
+  dur("approach", sc.approach);
+  dur("reach", sc.reach);
+  dur("grip", sc.grip);
+  dur("lift", sc.lift);
+  dur("lower", sc.lower);
+  dur("release", sc.release);
+  dur("push_release", sc.push_release);
+  dur("carry_overlap", sc.carry_overlap);
+  dur("settle", sc.settle);
+  dur("present_hold", sc.present_hold);
+  dur("kick_back", sc.kick_back);
+  dur("kick_strike", sc.kick_strike);
+  dur("kick_return", sc.kick_return);
+  dur("kick_backswing", sc.kick_backswing);
+  dur("kick_height", sc.kick_height);
+  dur("kick_slide", sc.kick_slide);
+  dur("kick_standoff", sc.kick_standoff);
+  sc.kick_foot_yaw = s.GetDouble("kick_foot_yaw", sc.kick_foot_yaw, Range::Between(0, 1.6));
+  sc.kick_depth = s.GetDouble("kick_depth", sc.kick_depth, Range::Between(0, 0.1));
+  for (const double v : {sc.reach, sc.lift, sc.lower, sc.release, sc.kick_back, sc.kick_strike,
+                         sc.kick_return, sc.kick_slide}) {
+    if (v < 0.05) Fail("{}: script durations of moving phases must be >= 0.05 s", s.file());
+  }
+}
+
 }  // namespace
 
 SeedOptions SeedOptions::FromConfig(const Config& section) {
@@ -44,15 +116,7 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   o.goal_iterations =
       static_cast<int>(section.GetInt("goal_iterations", o.goal_iterations, Range::Between(1, 20)));
 
-  const Config g = section.Section("gait", true);
-  GaitOptions& ga = o.gait;
-  ga.step_length = g.GetDouble("step_length", ga.step_length, Range::Between(0.02, 0.6));
-  ga.step_width = g.GetDouble("step_width", ga.step_width, Range::Between(0.0, 0.5));
-  ga.double_support = g.GetDouble("double_support", ga.double_support, Range::Between(0.02, 2));
-  ga.single_support = g.GetDouble("single_support", ga.single_support, Range::Between(0.1, 3));
-  ga.swing_height = g.GetDouble("swing_height", ga.swing_height, Range::Between(0.0, 0.3));
-  ga.weight_shift = g.GetDouble("weight_shift", ga.weight_shift, Range::Between(0.02, 3));
-  ga.preview_time = g.GetDouble("preview_time", ga.preview_time, Range::Between(0.1, 5));
+  ReadGait(section.Section("gait", true), o.gait);
 
   const Config i = section.Section("ik", true);
   SeedIkOptions& ik = o.ik;
@@ -80,48 +144,28 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   ik.posture_weight = i.GetDouble("posture_weight", ik.posture_weight, Range::Between(0, 10));
   ik.default_pull = i.GetDouble("default_pull", ik.default_pull, Range::Between(0, 1));
 
-  const Config b = section.Section("body", true);
-  BodyOptions& bo = o.body;
-  bo.crouch = b.GetDouble("crouch", bo.crouch, Range::Between(0, 0.5));
-  bo.push_crouch = b.GetDouble("push_crouch", bo.push_crouch, Range::Between(0, 0.5));
-  bo.grasp_height = b.GetDouble("grasp_height", bo.grasp_height, Range::Between(0, 3));
-  bo.push_height = b.GetDouble("push_height", bo.push_height, Range::Between(0, 3));
-  bo.push_spread = b.GetDouble("push_spread", bo.push_spread, Range::Between(0, 0.5));
-  bo.hand_offset = b.GetDouble("hand_offset", bo.hand_offset, Range::Between(-0.1, 0.1));
-  bo.reach = b.GetDouble("reach", bo.reach, Range::Between(0.1, 3));
-  bo.carry_height = b.GetDouble("carry_height", bo.carry_height, Range::Between(0.1, 3));
-  bo.carry_reach = b.GetDouble("carry_reach", bo.carry_reach, Range::Between(0.1, 3));
-  bo.lean = b.GetDouble("lean", bo.lean, Range::Between(-0.1, 0.1));
-  bo.hinge = b.GetDouble("hinge", bo.hinge, Range::Between(0, 1.5));
-  bo.push_hinge = b.GetDouble("push_hinge", bo.push_hinge, Range::Between(0, 1.5));
-  bo.pregrasp = b.GetDouble("pregrasp", bo.pregrasp, Range::Between(0, 0.5));
+  ReadBody(section.Section("body", true), o.body);
+  ReadScript(section.Section("script", true), o.script);
 
-  const Config s = section.Section("script", true);
-  ScriptOptions& sc = o.script;
-  auto dur = [&](const char* key, double& v) { v = s.GetDouble(key, v, Range::Between(0, 20)); };
-  dur("stand", sc.stand);
-  dur("approach", sc.approach);
-  dur("reach", sc.reach);
-  dur("grip", sc.grip);
-  dur("lift", sc.lift);
-  dur("lower", sc.lower);
-  dur("release", sc.release);
-  dur("push_release", sc.push_release);
-  dur("carry_overlap", sc.carry_overlap);
-  dur("settle", sc.settle);
-  dur("present_hold", sc.present_hold);
-  dur("kick_back", sc.kick_back);
-  dur("kick_strike", sc.kick_strike);
-  dur("kick_return", sc.kick_return);
-  dur("kick_backswing", sc.kick_backswing);
-  dur("kick_height", sc.kick_height);
-  dur("kick_slide", sc.kick_slide);
-  dur("kick_standoff", sc.kick_standoff);
-  sc.kick_foot_yaw = s.GetDouble("kick_foot_yaw", sc.kick_foot_yaw, Range::Between(0, 1.6));
-  sc.kick_depth = s.GetDouble("kick_depth", sc.kick_depth, Range::Between(0, 0.1));
-  for (const double v : {sc.reach, sc.lift, sc.lower, sc.release, sc.kick_back, sc.kick_strike,
-                         sc.kick_return, sc.kick_slide}) {
-    if (v < 0.05) Fail("{}: script durations of moving phases must be >= 0.05 s", s.file());
+  // Per-task overrides of the shared gait, body and script keys: the built-in ones
+  // (kTaskDefaults), then the section's tasks.<task> keys; both win over the shared keys.
+  const Config tasks = section.Section("tasks", true);
+  for (const std::string& name : tasks.Keys()) {
+    if (std::find(kSeedTasks.begin(), kSeedTasks.end(), name) == kSeedTasks.end()) {
+      Fail("{}: tasks.{}: not a seed task (expected one of {})", tasks.file(), name,
+           fmt::join(kSeedTasks, ", "));
+    }
+  }
+  const Config builtin = Config::Parse(kTaskDefaults, "<built-in seed task defaults>");
+  for (const char* name : kSeedTasks) {
+    TaskPhases phases{o.gait, o.body, o.script};
+    for (const Config* c : {&builtin, &tasks}) {
+      const Config t = c->Section(name, true);
+      ReadGait(t.Section("gait", true), phases.gait);
+      ReadBody(t.Section("body", true), phases.body);
+      ReadScript(t.Section("script", true), phases.script);
+    }
+    o.tasks[name] = phases;
   }
 
   const Config d = section.Section("goals", true);
@@ -132,6 +176,17 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   o.goals.handoff = ReadPairs(d.Section("handoff", true), "height", "distance", o.goals.handoff);
 
   section.CheckNoUnknownKeys();
+  return o;
+}
+
+SeedOptions SeedOptions::ForTask(const std::string& task) const {
+  SeedOptions o = *this;
+  const auto it = tasks.find(task);  // every seed task after FromConfig
+  if (it != tasks.end()) {
+    o.gait = it->second.gait;
+    o.body = it->second.body;
+    o.script = it->second.script;
+  }
   return o;
 }
 

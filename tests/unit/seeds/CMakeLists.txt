@@ -14,3 +14,10 @@ dart_test(seed_tracking_test
   DEPS dart::seeds dart::tracking dart::fitness dart::tasks dart::core
   LABELS slow
   TIMEOUT 900)
+# `dart seeds panel` as a process: a 4-goal kick grid made and tracked (~15 s), bad grids.
+dart_test(seed_panel_cli_test
+  SOURCES seed_panel_cli_test.cc
+  DEPS dart::motion nlohmann_json::nlohmann_json
+  TIMEOUT 300)
+target_compile_definitions(seed_panel_cli_test PRIVATE DART_BIN="${CMAKE_BINARY_DIR}/bin/dart")
+add_dependencies(seed_panel_cli_test dart)

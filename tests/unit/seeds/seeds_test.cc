@@ -132,6 +132,47 @@ TEST(Seeds, OptionsRejectUnknownKeysAndBadValues) {
   EXPECT_NE(lists.find("same length"), std::string::npos) << lists;
 }
 
+// tasks.<task> overrides win over the shared keys and over the built-in per-task defaults; a
+// task without an override gets the shared value.
+TEST(Seeds, TaskOverridesApplyToTheirTaskOnly) {
+  const SeedOptions defaults = OptionsWith("");
+  EXPECT_DOUBLE_EQ(defaults.ForTask("push").body.lean, 0.02);  // built in
+  EXPECT_DOUBLE_EQ(defaults.ForTask("pick_place").body.lean, defaults.body.lean);
+  EXPECT_DOUBLE_EQ(defaults.ForTask("handoff").script.lift, 1.0);  // built in
+  EXPECT_DOUBLE_EQ(defaults.ForTask("kick").gait.weight_shift, 0.4);
+  EXPECT_DOUBLE_EQ(defaults.ForTask("push").gait.weight_shift, defaults.gait.weight_shift);
+  EXPECT_DOUBLE_EQ(defaults.ForTask("pick_place").script.lift, defaults.script.lift);
+
+  const SeedOptions o = OptionsWith(
+      "script: {lift: 0.9, settle: 0.4}\n"
+      "tasks: {handoff: {script: {lift: 1.2}}, kick: {gait: {weight_shift: 0.5}}}\n");
+  EXPECT_DOUBLE_EQ(o.ForTask("handoff").gait.weight_shift, 0.4);  // built in
+  EXPECT_DOUBLE_EQ(o.ForTask("handoff").script.lift, 1.2);
+  EXPECT_DOUBLE_EQ(o.ForTask("handoff").script.reach, 1.0);   // built in, not overridden
+  EXPECT_DOUBLE_EQ(o.ForTask("handoff").script.settle, 0.4);  // shared
+  EXPECT_DOUBLE_EQ(o.ForTask("pick_place").script.lift, 0.9);
+  EXPECT_DOUBLE_EQ(o.ForTask("kick").gait.weight_shift, 0.5);
+  EXPECT_DOUBLE_EQ(o.ForTask("push").gait.weight_shift, o.gait.weight_shift);
+
+  // The override changes the clip: a slower hand-off lift makes a longer hand-off.
+  const auto task = tasks::LoadTask("handoff");
+  const Eigen::Vector2d goal(1.0, 0.35);
+  const Seed fast = MakeSeed(*task, goal, Robot(), OptionsWith(""));
+  const Seed slow =
+      MakeSeed(*task, goal, Robot(), OptionsWith("tasks: {handoff: {script: {lift: 1.5}}}\n"));
+  EXPECT_EQ(slow.clip.frames() - fast.clip.frames(), 25);  // 0.5 s at 50 fps
+}
+
+TEST(Seeds, TaskOverridesRejectUnknownTasksAndKeys) {
+  const std::string task = ErrorOf([] { OptionsWith("tasks: {pusj: {}}\n"); });
+  EXPECT_NE(task.find("tasks.pusj: not a seed task"), std::string::npos) << task;
+  const std::string key = ErrorOf([] { OptionsWith("tasks: {push: {body: {leen: 0.0}}}\n"); });
+  EXPECT_NE(key.find("tasks.push.body.leen"), std::string::npos) << key;
+  const std::string value =
+      ErrorOf([] { OptionsWith("tasks: {push: {script: {reach: 0.01}}}\n"); });
+  EXPECT_NE(value.find(">= 0.05 s"), std::string::npos) << value;
+}
+
 TEST(Seeds, UnknownTaskIsAnError) {
   const auto task = tasks::LoadTask("none");
   const std::string e =

@@ -49,7 +49,8 @@ std::vector<Eigen::VectorXd> DefaultSeedGoals(const tasks::Task& task, const See
 // the distance and the range).
 void RequireSeedGoal(const tasks::Task& task, const Eigen::VectorXd& goal);
 
-// One seed clip for `goal`. `index` names it (<task>_<index, 2 digits>).
+// One seed clip for `goal`, with the task's options (options.ForTask). `index` names it
+// (<task>_<index, 2 digits>).
 Seed MakeSeed(const tasks::Task& task, const Eigen::VectorXd& goal, const robot::RobotModel& robot,
               const SeedOptions& options, int index = 0);
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,9 +19,9 @@ struct GaitOptions {
   double step_length = 0.3;      // m, largest advance of the gait centre per step
   double step_width = 0.0;       // m, lateral distance of the soles; 0: as in the default pose
   double double_support = 0.15;  // s, ZMP moves to the next stance sole
-  double single_support = 0.4;   // s, one foot swings
+  double single_support = 0.35;  // s, one foot swings
   double swing_height = 0.05;    // m, swing-foot clearance (sine profile)
-  double weight_shift = 0.4;     // s, ZMP from the middle to the first stance sole (and back)
+  double weight_shift = 0.3;     // s, ZMP from the middle to the first stance sole (and back)
   double preview_time = 1.6;     // s, preview window of the ZMP preview controller
 };
 
@@ -69,12 +71,12 @@ struct BodyOptions {
 
 // The phases' durations (s) and distances (m) of the keyframe scripts.
 struct ScriptOptions {
-  double stand = 0.3;         // s, still at the start
+  double stand = 0.2;         // s, still at the start
   double approach = 0.0;      // m, walked towards the box before reaching (0: none)
-  double reach = 1.0;         // s, crouch and hands to the box
+  double reach = 0.8;         // s, crouch and hands to the box
   double grip = 0.2;          // s, hands held on the box before it moves
-  double lift = 1.0;          // s, box from the floor to the carry / presenting pose
-  double lower = 1.4;         // s, box back to the floor
+  double lift = 0.8;          // s, box from the floor to the carry / presenting pose
+  double lower = 1.0;         // s, box back to the floor
   double release = 1.0;       // s, hands off the box and back up
   double push_release = 0.7;  // s, push: hands off the rear face and back up
   // s, pick-and-place: the carry walk starts this long before the lift ends, and the lowering
@@ -101,13 +103,25 @@ struct DefaultGoals {
   std::vector<Eigen::Vector2d> push, kick, pick_place, handoff;
 };
 
+inline constexpr std::array<const char*, 4> kSeedTasks = {"push", "kick", "handoff", "pick_place"};
+
+// A task's gait, body and script: the shared ones with the task's overrides applied.
+struct TaskPhases {
+  GaitOptions gait;
+  BodyOptions body;
+  ScriptOptions script;
+};
+
 struct SeedOptions {
   double fps = 50.0;
-  GaitOptions gait;
+  GaitOptions gait;  // shared by every task, unless tasks.<task> overrides a key
   SeedIkOptions ik;
   BodyOptions body;
   ScriptOptions script;
   DefaultGoals goals;
+  // Per seed task: gait, body and script with its overrides (tasks.<task>.{gait,body,script} and
+  // the built-in ones) applied; filled for every seed task by FromConfig.
+  std::map<std::string, TaskPhases> tasks;
   // Run the dynamics filter (dart::filter::FilterReference, `filter_config`) over the IK clip.
   bool filter = true;
   std::string filter_config;     // "" = configs/filter/default.yaml
@@ -117,6 +131,8 @@ struct SeedOptions {
   // Reads every key (all optional, defaults as above); throws dart::Error naming the file and
   // the key for a bad value or an unknown key.
   static SeedOptions FromConfig(const Config& section);
+  // These options with the task's gait, body and script (its overrides applied).
+  SeedOptions ForTask(const std::string& task) const;
   // configs/seeds/default.yaml, or `path` when not empty.
   static SeedOptions Load(const std::string& path = "");
 };

@@ -1,0 +1,101 @@
+// The real `dart seeds panel`: seeds made for a grid of goals and each tracked in MuJoCo, its
+// JSON report and written clips, and the errors a user sees for a bad grid.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "dart/motion/clip_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = 0;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result Dart(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string(DART_BIN) + " " + args + " > " + (dir / "out.txt").string() +
+                          " 2> " + (dir / "err.txt").string();
+  Result r;
+  r.code = std::system(cmd.c_str());
+  r.out = Slurp(dir / "out.txt");
+  r.err = Slurp(dir / "err.txt");
+  return r;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
+  const fs::path dir = TempDir("dart_seed_panel");
+  const fs::path out = dir / "panel";
+  const Result r = Dart(
+      "seeds panel --task kick --distances 1.2,1.8 --angles=-20,0 --json -o " + out.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["task"], "kick");
+  ASSERT_EQ(j["rows"].size(), 4u);
+  int completed = 0, elite = 0;
+  for (const auto& row : j["rows"]) {
+    ASSERT_FALSE(row.contains("error")) << row.dump();
+    const double fitness = row["fitness"];
+    EXPECT_GE(fitness, 0.0);
+    EXPECT_LE(fitness, 1.0);
+    EXPECT_EQ(row["elite"].get<bool>(), fitness >= j["tau_f"].get<double>());
+    EXPECT_NEAR(row["duration_s"].get<double>(), 3.0, 0.5);
+    completed += row["completed"].get<bool>() ? 1 : 0;
+    elite += row["elite"].get<bool>() ? 1 : 0;
+  }
+  // Goals in the kick's world axes: the seed origin (0.5, 0) + distance (cos a, sin a).
+  EXPECT_NEAR(j["rows"][0]["goal"][0].get<double>(), 0.5 + 1.2 * std::cos(-20 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(j["rows"][3]["goal"][0].get<double>(), 2.3, 1e-9);
+  const nlohmann::json& s = j["summary"];
+  EXPECT_EQ(s["goals"], 4);
+  EXPECT_EQ(s["made"], 4);
+  EXPECT_EQ(s["completed"], completed);
+  EXPECT_EQ(s["elite"], elite);
+  EXPECT_GT(completed, 0) << "the kicks stand (docs/seeds.md)";
+  // The clips and the report are written.
+  EXPECT_EQ(nlohmann::json::parse(Slurp(out / "panel.json"))["summary"], s);
+  for (int i = 0; i < 4; ++i) {
+    const fs::path clip = out / ("kick_0" + std::to_string(i) + ".npz");
+    ASSERT_TRUE(fs::exists(clip)) << clip;
+    EXPECT_EQ(dart::motion::ReadClipNpz(clip).metadata.at("task"), "kick");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SeedPanelCli, BadGridsAreErrors) {
+  const fs::path dir = TempDir("dart_seed_panel_bad");
+  Result r = Dart("seeds panel --task push --distances 0.5 --angles 0", dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("outside the seed distance range"), std::string::npos) << r.err;
+  r = Dart("seeds panel --task handoff --angles 0", dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--angles is for push, kick and pick_place"), std::string::npos) << r.err;
+  r = Dart("seeds panel --task pick_place --heights 1.0", dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--heights is for the hand-off"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
