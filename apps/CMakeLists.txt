@@ -16,4 +16,7 @@ foreach(dir ${service_dirs})
     target_link_libraries(dart PRIVATE dart::service_${service})
   endif()
 endforeach()
+# `dart seeds panel` draws its picture with OpenCV (core and imgproc come with dart::render).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(dart PRIVATE opencv_imgcodecs)
 set_target_properties(dart PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -12,6 +12,9 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -164,6 +167,77 @@ std::vector<double> Spread(double lo, double hi, int n) {
   return v;
 }
 
+// The panel as a picture in the task's goal axes: each goal a ring (green: tracked to the end,
+// filled when elite; red: fell; grey: not made), a line to the goal the rollout reached.
+void WritePanelPng(const nlohmann::json& report, const tasks::Task& task,
+                   const std::filesystem::path& path) {
+  constexpr int kW = 760, kH = 760, kMargin = 70, kTop = 60;
+  cv::Mat img(kH, kW, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar black(0, 0, 0), grey(170, 170, 170), green(60, 160, 40), red(40, 40, 210);
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  auto extend = [&](const nlohmann::json& p) {
+    lo_x = std::min(lo_x, p[0].get<double>());
+    hi_x = std::max(hi_x, p[0].get<double>());
+    lo_y = std::min(lo_y, p[1].get<double>());
+    hi_y = std::max(hi_y, p[1].get<double>());
+  };
+  const std::optional<Eigen::Vector2d>& origin = task.spec().seed.origin;
+  const nlohmann::json start =
+      origin ? nlohmann::json::array({origin->x(), origin->y()}) : nlohmann::json();
+  if (origin) extend(start);
+  for (const auto& row : report["rows"]) {
+    extend(row["goal"]);
+    if (row.contains("achieved_goal")) extend(row["achieved_goal"]);
+  }
+  // One scale for both axes (a top view keeps its shape), with a margin.
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 0.2}) * 1.15;
+  const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+  const int size = std::min(kW - 2 * kMargin, kH - kTop - kMargin);
+  auto px = [&](const nlohmann::json& p) {
+    return cv::Point(kMargin + static_cast<int>((p[0].get<double>() - cx) / span * size + size / 2),
+                     kTop + static_cast<int>(size / 2 - (p[1].get<double>() - cy) / span * size));
+  };
+  cv::rectangle(img, {kMargin, kTop}, {kMargin + size, kTop + size}, black, 1);
+  const auto& axes = task.spec().axes;
+  const auto& s = report["summary"];
+  cv::putText(img,
+              fmt::format("seeds panel {}: {} of {} tracked to the end, {} elite", task.name(),
+                          s["completed"].get<int>(), s["goals"].get<int>(), s["elite"].get<int>()),
+              {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1, cv::LINE_AA);
+  cv::putText(img,
+              fmt::format("{} ({}) {:.2f} .. {:.2f}", axes[0].name, axes[0].unit, cx - span / 2,
+                          cx + span / 2),
+              {kMargin, kTop + size + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  cv::putText(img,
+              fmt::format("{} ({}) {:.2f} .. {:.2f} (up)", axes[1].name, axes[1].unit,
+                          cy - span / 2, cy + span / 2),
+              {kMargin, kTop + size + 45}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  if (origin) {  // where the goal distances are measured from (the box's start for push, kick)
+    cv::drawMarker(img, px(start), black, cv::MARKER_CROSS, 16, 2, cv::LINE_AA);
+  }
+  cv::putText(
+      img,
+      fmt::format("ring: goal (green: to the end, filled: elite; red: fell); dot: reached{}",
+                  origin ? "; +: origin" : ""),
+      {kMargin, kTop + size + 65}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  for (const auto& row : report["rows"]) {
+    const cv::Point g = px(row["goal"]);
+    if (row.contains("error")) {
+      cv::circle(img, g, 9, grey, 2, cv::LINE_AA);
+      continue;
+    }
+    const bool done = row["completed"].get<bool>();
+    const cv::Scalar colour = done ? green : red;
+    if (row.contains("achieved_goal")) {
+      const cv::Point r = px(row["achieved_goal"]);
+      cv::line(img, g, r, colour, 1, cv::LINE_AA);
+      cv::circle(img, r, 3, colour, cv::FILLED, cv::LINE_AA);
+    }
+    cv::circle(img, g, 9, colour, row["elite"].get<bool>() ? cv::FILLED : 2, cv::LINE_AA);
+  }
+  if (!cv::imwrite(path.string(), img)) Fail("cannot write the panel picture {}", path.string());
+}
+
 void RunPanel(const PanelArgs& a) {
   const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a.task);
   seeds::SeedOptions options = seeds::SeedOptions::Load(a.config);
@@ -248,6 +322,10 @@ void RunPanel(const PanelArgs& a) {
       if (r.errors.has_box) {
         row["box_final_error_m"] = r.errors.box_final_error;
       }
+      if (r.achieved_goal.size() == goals[i].size()) {
+        row["achieved_goal"] = std::vector<double>(r.achieved_goal.data(),
+                                                   r.achieved_goal.data() + r.achieved_goal.size());
+      }
       if (!a.output.empty()) {
         kept.push_back(std::move(seed));
       }
@@ -278,6 +356,7 @@ void RunPanel(const PanelArgs& a) {
   if (!a.output.empty()) {
     seeds::WriteSeeds(kept, a.output);
     std::ofstream(std::filesystem::path(a.output) / "panel.json") << report.dump(2) << "\n";
+    WritePanelPng(report, *task, std::filesystem::path(a.output) / "panel.png");
   }
   if (a.json) {
     fmt::print("{}\n", report.dump(2));
@@ -351,7 +430,8 @@ void AddSeedsCommands(CLI::App& app) {
                 "YAML with the tracker's options (dart run uses hand_forces: measured for pushes)");
   p->add_option("--fitness-config", panel->fitness_config,
                 "Fitness YAML (default configs/fitness/default.yaml)");
-  p->add_option("-o,--output", panel->output, "Write the seed clips and panel.json here");
+  p->add_option("-o,--output", panel->output,
+                "Write the seed clips, panel.json and panel.png (the goal grid, coloured) here");
   p->add_flag("--json", panel->json, "Print the panel as JSON");
   p->add_flag("--no-progress", panel->no_progress, "No progress bar");
   p->callback([panel] { RunPanel(*panel); });

@@ -76,6 +76,9 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
   EXPECT_GT(completed, 0) << "the kicks stand (docs/seeds.md)";
   // The clips and the report are written.
   EXPECT_EQ(nlohmann::json::parse(Slurp(out / "panel.json"))["summary"], s);
+  ASSERT_TRUE(fs::exists(out / "panel.png"));
+  EXPECT_GT(fs::file_size(out / "panel.png"), 5000u);  // the grid drawn, not an empty image
+  for (const auto& row : j["rows"]) EXPECT_EQ(row["achieved_goal"].size(), 2u) << row.dump();
   for (int i = 0; i < 4; ++i) {
     const fs::path clip = out / ("kick_0" + std::to_string(i) + ".npz");
     ASSERT_TRUE(fs::exists(clip)) << clip;
