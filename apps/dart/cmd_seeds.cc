@@ -168,7 +168,7 @@ std::vector<double> Spread(double lo, double hi, int n) {
 }
 
 // The panel as a picture in the task's goal axes: each goal a ring (green: tracked to the end,
-// filled when elite; red: fell; grey: not made), a line to the goal the rollout reached.
+// filled when elite; red: fell; grey: an error), a line to the goal the rollout reached.
 void WritePanelPng(const nlohmann::json& report, const tasks::Task& task,
                    const std::filesystem::path& path) {
   constexpr int kW = 760, kH = 760, kMargin = 70, kTop = 60;
@@ -330,7 +330,7 @@ void RunPanel(const PanelArgs& a) {
         kept.push_back(std::move(seed));
       }
     } catch (const Error& e) {
-      row["error"] = e.what();  // a goal the script cannot author: reported, the panel goes on
+      row["error"] = e.what();  // a goal that cannot be authored or evaluated: the panel goes on
     }
     rows.push_back(row);
     progress.Tick();
@@ -368,7 +368,7 @@ void RunPanel(const PanelArgs& a) {
     const std::vector<double> g = row["goal"];
     const std::string goal = fmt::format("{:.3f}", fmt::join(g, ","));
     if (row.contains("error")) {
-      fmt::print("{:<18} not made: {}\n", goal, row["error"].get<std::string>());
+      fmt::print("{:<18} error: {}\n", goal, row["error"].get<std::string>());
       continue;
     }
     fmt::print("{:<18} {:>8.2f} {:>10.2f} {:>8.3f} {:>6} {:>9}  {}\n", goal,
