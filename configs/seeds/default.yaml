@@ -61,6 +61,7 @@ script:                 # phase durations (s) and distances (m)
   carry_overlap: 0.7    # s, pick-and-place: the carry walk starts this long before the lift ends, the lowering as long before the walk ends
   settle: 0.5           # s, still at the end
   present_hold: 1.0     # s, hand-off: box held at the goal until the end
+  present_rise: 0.3     # hand-off: fraction of the lift in which the box only rises (clears the thighs), then comes in
   kick_back: 0.5        # s, kicking (right) foot swings back
   kick_strike: 0.3      # s, foot forward to the box's rear face
   kick_return: 0.6      # s, foot back to its place

@@ -598,7 +598,12 @@ void HandoffScript(const Context& c, Authored& a, const ComPath& com) {
     Eigen::Vector2d pelvis = com.At(last) + pelvis_rel.head<2>();
     const Eigen::Vector3d present(pelvis.x() + distance + correction.x(),
                                   pelvis.y() + correction.y(), height);
-    return Eigen::Vector3d(rest + Ramp(t, t_lift, t_present) * (present - rest));
+    // The box rises first and comes in towards the body later (present_rise of the lift), so
+    // that a box presented close to the chest clears the thighs on its way up.
+    const double t_in = t_lift + sc.present_rise * (t_present - t_lift);
+    const Eigen::Vector3d d = present - rest;
+    const double up = Ramp(t, t_lift, t_present), in = Ramp(t, t_in, t_present);
+    return Eigen::Vector3d(rest + Eigen::Vector3d(in * d.x(), in * d.y(), up * d.z()));
   };
   ch.carried = [=](double t) { return t > t_lift; };
   ch.load.To(t_lift, sc.lift, 1.0);

@@ -85,6 +85,7 @@ void ReadScript(const Config& s, ScriptOptions& sc) {
   dur("carry_overlap", sc.carry_overlap);
   dur("settle", sc.settle);
   dur("present_hold", sc.present_hold);
+  sc.present_rise = s.GetDouble("present_rise", sc.present_rise, Range::Between(0, 0.9));
   dur("kick_back", sc.kick_back);
   dur("kick_strike", sc.kick_strike);
   dur("kick_return", sc.kick_return);

@@ -7,6 +7,7 @@
 
 #include "dart/core/config.h"
 #include "dart/fitness/fitness_function.h"
+#include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_maker.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
@@ -38,7 +39,7 @@ TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
 }
 
 // Hand-off: both seeds tracked to the end, the box lifted from the floor towards the goal
-// height, with fitness near tau_f (0.481 and 0.515 in docs/seeds.md).
+// height, with fitness near tau_f (0.478 and 0.510 in docs/seeds.md).
 TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(i);
@@ -47,6 +48,29 @@ TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
     EXPECT_GT(r.errors.box_max_lift, 0.5);
     EXPECT_GT(r.fitness.fitness, 0.4);
   }
+}
+
+// A hand-off presented close to the chest (1.0 m up, 0.30 m out, the nearest distance of the
+// seed range): with the box rising before it comes in (script.present_rise 0.3) the box stays
+// in the hands; lifted on the straight line from the floor it hits the thighs and drops.
+TEST(SeedTracking, HandoffCloseToTheChestKeepsTheBoxWhenItRisesFirst) {
+  const auto task = tasks::LoadTask("handoff");
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  const Eigen::Vector2d goal(1.0, 0.301);
+  const auto tracker = tracking::MakeTracker("wbc", Config::Parse("", "<test>"));
+  const fitness::FitnessFunction fit;
+  auto track = [&](const std::string& yaml) {
+    const Seed seed =
+        MakeSeed(*task, goal, robot, SeedOptions::FromConfig(Config::Parse(yaml, "<test>")));
+    return tracking::EvaluateReference(*task, *tracker, seed.clip, fit);
+  };
+  const tracking::EvalReport rises = track("");
+  EXPECT_TRUE(rises.rollout.completed) << rises.rollout.reason;
+  ASSERT_EQ(rises.achieved_goal.size(), 2);
+  EXPECT_GT(rises.achieved_goal[0], 0.7) << "the box is presented, not dropped";
+  const tracking::EvalReport straight = track("tasks: {handoff: {script: {present_rise: 0}}}");
+  ASSERT_EQ(straight.achieved_goal.size(), 2);
+  EXPECT_LT(straight.achieved_goal[0], 0.3) << "the box ends on the floor";
 }
 
 // Pick-and-place: every seed is carried to the end and put down near its place (the grip at

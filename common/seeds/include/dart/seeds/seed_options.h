@@ -84,6 +84,9 @@ struct ScriptOptions {
   double carry_overlap = 0.7;
   double settle = 0.5;        // s, still at the end
   double present_hold = 1.0;  // s, hand-off: box held at the goal at the end
+  // Hand-off: the fraction of the lift during which the box only rises before it also moves
+  // towards its presenting place (0: straight from the floor to the goal).
+  double present_rise = 0.3;
   // Kick: the right foot swings back, strikes the rear face, returns; the box then slides to
   // the goal along a straight line with constant deceleration over kick_slide s.
   double kick_back = 0.5;        // s, foot swings back
