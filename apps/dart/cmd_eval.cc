@@ -15,6 +15,7 @@
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
+#include "eval_flags.h"
 
 namespace dart::cli {
 namespace {
@@ -100,13 +101,8 @@ void AddEvalCommand(CLI::App& app) {
   cmd->callback([a] {
     const motion::Clip reference = motion::ReadClip(a->clip);
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
-    std::unique_ptr<tracking::Tracker> tracker =
-        a->tracker_config.empty()
-            ? tracking::MakeTracker(a->tracker)
-            : tracking::MakeTracker(a->tracker, Config::Load(a->tracker_config));
-    const fitness::FitnessFunction fit(fitness::FitnessOptions::Load(
-        a->fitness_config.empty() ? ConfigPath("fitness/default.yaml").string()
-                                  : a->fitness_config));
+    std::unique_ptr<tracking::Tracker> tracker = TrackerFromFlags(a->tracker, a->tracker_config);
+    const fitness::FitnessFunction fit = FitnessFromFlag(a->fitness_config);
     tracking::EvalOptions options;
     options.rollout.start_frame = a->start_frame;
     options.rollout.max_frames = a->max_frames;

@@ -32,6 +32,7 @@
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
+#include "eval_flags.h"
 
 namespace dart::cli {
 namespace {
@@ -285,11 +286,8 @@ void RunPanel(const PanelArgs& a) {
   for (const auto& g : goals) {  // every bad goal before work
     seeds::RequireSeedGoal(*task, g);
   }
-  const std::unique_ptr<tracking::Tracker> tracker =
-      a.tracker_config.empty() ? tracking::MakeTracker(a.tracker)
-                               : tracking::MakeTracker(a.tracker, Config::Load(a.tracker_config));
-  const fitness::FitnessFunction fit(fitness::FitnessOptions::Load(
-      a.fitness_config.empty() ? ConfigPath("fitness/default.yaml").string() : a.fitness_config));
+  const std::unique_ptr<tracking::Tracker> tracker = TrackerFromFlags(a.tracker, a.tracker_config);
+  const fitness::FitnessFunction fit = FitnessFromFlag(a.fitness_config);
   const robot::RobotModel robot = robot::RobotModel::Load();
 
   nlohmann::json rows = nlohmann::json::array();

@@ -18,7 +18,7 @@ void AddRenderCommand(CLI::App& app);       // dart render
 void AddTaskCommands(CLI::App& app);        // dart tasks list|show
 void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
 void AddFilterCommand(CLI::App& app);       // dart filter
-void AddSeedsCommands(CLI::App& app);       // dart seeds make|check
+void AddSeedsCommands(CLI::App& app);       // dart seeds make|check|panel
 void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart generate
 
 }  // namespace dart::cli
