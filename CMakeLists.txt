@@ -12,6 +12,9 @@ endif()
 option(DART_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(DART_BUILD_TESTS "Build the tests" ON)
 option(DART_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# Only the readers of user files (core, robot, motion, tasks) and their fuzz test: the small
+# target that CI builds with the sanitizers (preset `fuzz`).
+option(DART_READERS_ONLY "Build only the file readers and their fuzz test" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DartOptions)
@@ -40,6 +43,15 @@ execute_process(COMMAND git describe --always --dirty --tags
   OUTPUT_VARIABLE DART_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT DART_GIT_DESCRIBE)
   set(DART_GIT_DESCRIBE "unknown")
+endif()
+
+if(DART_READERS_ONLY)
+  add_subdirectory(common)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests/unit/fuzz)
+  return()
 endif()
 
 add_subdirectory(idl)

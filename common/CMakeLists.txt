@@ -1,6 +1,10 @@
 # Every folder here with a CMakeLists.txt is one library, target dart::<folder>.
-file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT children)
+if(DART_READERS_ONLY)
+  set(children core robot motion tasks)  # the readers of user files (CMakeLists.txt at the top)
+else()
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+endif()
 foreach(child ${children})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
     add_subdirectory(${child})

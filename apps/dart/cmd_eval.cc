@@ -5,13 +5,16 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/fitness/fitness_function.h"
 #include "dart/motion/clip_io.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
@@ -23,7 +26,7 @@ namespace {
 struct EvalArgs {
   std::string clip, task = "none", tracker = "wbc", output, fitness_config, tracker_config;
   std::vector<double> box_size;
-  double box_mass = 0, box_friction = -1;
+  std::optional<double> box_mass, box_friction;
   int start_frame = 0, max_frames = 0;
   bool json = false, no_progress = false;
 };
@@ -91,11 +94,16 @@ void AddEvalCommand(CLI::App& app) {
                   "Fitness YAML (default configs/fitness/default.yaml)");
   cmd->add_option("-o,--output", a->output, "Write the rollout clip (.npz)");
   cmd->add_option("--box-size", a->box_size, "Box size x y z (m), overrides task and clip")
-      ->expected(3);
-  cmd->add_option("--box-mass", a->box_mass, "Box mass (kg), overrides task and clip");
-  cmd->add_option("--box-friction", a->box_friction, "Box friction, overrides task and clip");
-  cmd->add_option("--start-frame", a->start_frame, "First reference frame to track");
-  cmd->add_option("--max-frames", a->max_frames, "Track at most this many frames (0: all)");
+      ->expected(3)
+      ->check(Between(motion::kMinObjectSize, motion::kMaxObjectSize, "m"));
+  cmd->add_option("--box-mass", a->box_mass, "Box mass (kg), overrides task and clip")
+      ->check(Between(motion::kMinObjectMass, motion::kMaxObjectMass, "kg"));
+  cmd->add_option("--box-friction", a->box_friction, "Box friction, overrides task and clip")
+      ->check(Between(motion::kMinObjectFriction, motion::kMaxObjectFriction));
+  cmd->add_option("--start-frame", a->start_frame, "First reference frame to track")
+      ->check(Between(0, motion::kMaxClipFrames));
+  cmd->add_option("--max-frames", a->max_frames, "Track at most this many frames (0: all)")
+      ->check(Between(0, motion::kMaxClipFrames));
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
   cmd->callback([a] {
@@ -109,8 +117,8 @@ void AddEvalCommand(CLI::App& app) {
     if (!a->box_size.empty()) {
       options.box.size = Eigen::Vector3d(a->box_size[0], a->box_size[1], a->box_size[2]);
     }
-    if (a->box_mass > 0) options.box.mass = a->box_mass;
-    if (a->box_friction >= 0) options.box.friction = a->box_friction;
+    options.box.mass = a->box_mass;
+    options.box.friction = a->box_friction;
     options.progress = !a->no_progress && !a->json;
     const tracking::EvalReport report =
         tracking::EvaluateReference(*task, *tracker, reference, fit, options);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/feasibility/clip_feasibility.h"
@@ -17,6 +18,8 @@
 
 namespace dart::cli {
 namespace {
+
+constexpr double kMaxSeconds = motion::kMaxClipFrames / motion::kMinFps;
 
 struct FeasibilityArgs {
   std::string clip;
@@ -79,25 +82,38 @@ void AddFeasibilityCommand(CLI::App& app) {
   cmd->add_option("--task", args->task,
                   "Task whose box (when the clip's metadata has none) and contact rule apply");
   cmd->add_option("--model", args->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
-  cmd->add_option("--csv-fps", args->csv_fps, "Frame rate of a .csv clip")->capture_default_str();
-  cmd->add_option("--start", args->start, "First second of the clip to score");
-  cmd->add_option("--end", args->end, "Score up to this second (exclusive)");
+  cmd->add_option("--csv-fps", args->csv_fps, "Frame rate of a .csv clip")
+      ->capture_default_str()
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  cmd->add_option("--start", args->start, "First second of the clip to score")
+      ->check(Between(0, kMaxSeconds, "s"));
+  cmd->add_option("--end", args->end, "Score up to this second (exclusive)")
+      ->check(Between(0, kMaxSeconds, "s"));
   feasibility::FeasibilityOptions& o = args->options;
-  cmd->add_option("--mu", o.pyramid.mu, "Foot friction coefficient")->capture_default_str();
+  cmd->add_option("--mu", o.pyramid.mu, "Foot friction coefficient")
+      ->capture_default_str()
+      ->check(Between(0.01, 10));
   cmd->add_option("--pyramid-edges", o.pyramid.edges, "Edges of each friction pyramid")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(3, 64));
   cmd->add_option("--stance-height", o.stance_height, "Stance: lowest sole corner below (m)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 1, "m"));
   cmd->add_option("--stance-speed", o.stance_speed, "Stance: corner slower than (m/s)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 10, "m/s"));
   cmd->add_option("--window", o.acceleration_window, "Acceleration smoothing window (s)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 10, "s"));
   cmd->add_option("--max-residual-force", o.max_residual_force, "Infeasible above (N)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 1e6, "N"));
   cmd->add_option("--max-residual-moment", o.max_residual_moment, "Infeasible above (N m)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 1e6, "N m"));
   cmd->add_option("--max-zmp-outside", o.max_zmp_outside, "Infeasible above (m)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 10, "m"));
   cmd->callback([args] { RunFeasibility(*args); });
 }
 

@@ -8,12 +8,14 @@
 #include <optional>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/filter/dynamics_filter.h"
 #include "dart/motion/clip_io.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/motion/resample.h"
 #include "dart/robot/robot_model.h"
 
@@ -120,12 +122,19 @@ void AddFilterCommand(CLI::App& app) {
   cmd->add_option("--config", args->config, "Filter options (default configs/filter/default.yaml)");
   cmd->add_flag("--json", args->json, "Print the report as JSON");
   cmd->add_option("--box-size", args->box_size, "Physical box size x y z (m) for the hands")
-      ->expected(3);
+      ->expected(3)
+      ->check(Between(motion::kMinObjectSize, motion::kMaxObjectSize, "m"));
   cmd->add_option("--model", args->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
-  cmd->add_option("--csv-fps", args->csv_fps, "Frame rate of a .csv clip")->capture_default_str();
-  cmd->add_option("--fps", args->fps_out, "Resample to this rate first")->capture_default_str();
-  cmd->add_option("--start-s", args->start, "First second of the clip");
-  cmd->add_option("--end-s", args->end, "Up to this second (exclusive)");
+  cmd->add_option("--csv-fps", args->csv_fps, "Frame rate of a .csv clip")
+      ->capture_default_str()
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  cmd->add_option("--fps", args->fps_out, "Resample to this rate first")
+      ->capture_default_str()
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  cmd->add_option("--start-s", args->start, "First second of the clip")
+      ->check(Between(0, motion::kMaxClipFrames / motion::kMinFps, "s"));
+  cmd->add_option("--end-s", args->end, "Up to this second (exclusive)")
+      ->check(Between(0, motion::kMaxClipFrames / motion::kMinFps, "s"));
   cmd->callback([args] { RunFilter(*args); });
 }
 

@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
@@ -43,29 +44,6 @@ std::vector<fs::path> ClipFiles(const fs::path& path) {
   }
   if (files.empty()) Fail("--clips {}: no .npz or .csv clips in it", path.string());
   return files;
-}
-
-Eigen::VectorXd ParseGoal(const std::string& text, const tasks::Task& task) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      Fail("--goal '{}': '{}' is not a number (expected {} comma-separated values)", text, item,
-           task.dims());
-    }
-  }
-  if (static_cast<int>(values.size()) != task.dims()) {
-    std::string axes;
-    for (const auto& a : task.spec().axes) axes += (axes.empty() ? "" : ",") + a.name;
-    Fail("--goal '{}': task {} has {} goal values ({}), got {}", text, task.name(), task.dims(),
-         axes, values.size());
-  }
-  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 std::string Vec(const Eigen::VectorXd& v) {
@@ -103,7 +81,8 @@ void AddTrain(CLI::App& group) {
   cmd->add_option("-o,--output", a->output, "Checkpoint to write (e.g. gen.pt)")->required();
   cmd->add_option("--config", a->config, "Generator YAML (default configs/generator/default.yaml)");
   cmd->add_option("--set", a->overrides, "Override a key, e.g. --set train.steps=500")->take_all();
-  cmd->add_option("--steps", a->steps, "Training steps (overrides train.steps)");
+  cmd->add_option("--steps", a->steps, "Training steps (overrides train.steps)")
+      ->check(Between(0, 10'000'000));
   cmd->add_option("--resume", a->resume, "Continue training this checkpoint (its options)");
   cmd->add_option("--loss-png", a->loss_png, "Loss curve PNG (default: beside -o, .loss.png)");
   cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
@@ -210,9 +189,11 @@ void AddAblate(CLI::App& group) {
   cmd->add_option("-o,--output", a->output, "Folder: checkpoints, clips, ablation.md")->required();
   cmd->add_option("--config", a->config, "Generator YAML (default configs/generator/default.yaml)");
   cmd->add_option("--set", a->overrides, "Override a key, e.g. --set train.steps=500")->take_all();
-  cmd->add_option("--steps", a->steps, "Training steps of each variant");
+  cmd->add_option("--steps", a->steps, "Training steps of each variant")
+      ->check(Between(0, 10'000'000));
   cmd->add_option("--goals", a->goals, "Novel goals (drawn from the task's seed range)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(1, 100'000));
   cmd->add_option("--seed", a->seed, "Seed of the goals and samples")->capture_default_str();
   cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
   cmd->callback([a] {
@@ -291,7 +272,7 @@ void AddGenerate(CLI::App& app) {
     int n = 1;
     int batch = 16;
     uint64_t seed = 0;
-    double guidance = -1;
+    std::optional<double> guidance;
     int max_frames = 0;
   };
   auto a = std::make_shared<Args>();
@@ -308,11 +289,13 @@ void AddGenerate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the first clip (clip i uses seed + i)")
       ->capture_default_str();
-  cmd->add_option("--guidance", a->guidance, "CFG weight (default: the checkpoint's)");
+  cmd->add_option("--guidance", a->guidance, "CFG weight (default: the checkpoint's)")
+      ->check(Between(0, 100));
   cmd->add_option("--start", a->start,
                   "Start clip: its first frame (or its frames, if >= h) starts every clip "
                   "(default: the training clips' first frames in turn)");
-  cmd->add_option("--max-frames", a->max_frames, "Length limit (default: the checkpoint's)");
+  cmd->add_option("--max-frames", a->max_frames, "Length limit (default: the checkpoint's)")
+      ->check(Between(1, motion::kMaxClipFrames));
   cmd->add_option("--model", a->model,
                   "Robot MJCF for the body poses (default configs/robots/g1_29dof.xml)");
   cmd->callback([a] {
@@ -328,7 +311,7 @@ void AddGenerate(CLI::App& app) {
       sample.max_frames = a->max_frames;
       gen.SetSampleOptions(sample);
     }
-    const Eigen::VectorXd goal = ParseGoal(a->goal, *task);
+    const Eigen::VectorXd goal = task->ParseGoal(a->goal, "--goal");
     std::vector<motion::Clip> starts;
     if (!a->start.empty()) {
       starts.push_back(motion::ReadClip(a->start));
@@ -337,8 +320,7 @@ void AddGenerate(CLI::App& app) {
       if (starts.empty()) Fail("--ckpt {} has no start frames; give --start", a->ckpt);
     }
     fs::create_directories(a->output);
-    const std::optional<double> guidance =
-        a->guidance >= 0 ? std::optional<double>(a->guidance) : std::nullopt;
+    const std::optional<double> guidance = a->guidance;
     Progress progress("generate", a->n);
     for (int first = 0; first < a->n; first += a->batch) {
       const int count = std::min(a->batch, a->n - first);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/dds/participant.h"
@@ -27,7 +28,8 @@ struct MonitorArgs {
 void AddMonitorCommand(CLI::App& app) {
   auto args = std::make_shared<MonitorArgs>();
   auto* cmd = app.add_subcommand("monitor", "Show the live services and the DDS graph of a domain");
-  cmd->add_option("--domain", args->domain, "DDS domain id (default: $DART_DOMAIN or 0)");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default: $DART_DOMAIN or 0)")
+      ->check(Between(0, dds::kMaxDomainId));
   cmd->add_option("--profile", args->profile,
                   "DDS profile: default, loopback, discovery_server or FILE.xml[#name]")
       ->capture_default_str();

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
@@ -46,6 +47,9 @@ struct ImportArgs {
 };
 
 void RunImport(const ImportArgs& a) {
+  if (a.output.size() < 4 || !a.output.ends_with(".npz")) {
+    Fail("-o {}: the output must be an .npz file", a.output);
+  }
   motion::ImportOptions o;
   o.fps_in = a.fps_in;
   o.fps_out = a.fps_out;
@@ -171,47 +175,48 @@ void RunInspect(const std::string& file, bool json, const std::string& model_opt
 
 void AddMotionCommands(CLI::App& app) {
   auto args = std::make_shared<ImportArgs>();
-  auto* import = app.add_subcommand(
+  auto* import_cmd = app.add_subcommand(
       "import", "Convert a motion (.npz or LAFAN1 G1 .csv) into a clip .npz (docs/formats.md)");
-  import->add_option("file", args->input, "input motion (.npz or .csv)")
+  import_cmd->add_option("file", args->input, "input motion (.npz or .csv)")
       ->required()
       ->check(CLI::ExistingFile);
-  import->add_option("-o,--output", args->output, "output clip .npz")->required();
-  import->add_option("--fps-in", args->fps_in,
-                     "input frame rate (CSV default 30; overrides an npz's fps)");
-  import->add_option("--fps", args->fps_out, "output frame rate")->capture_default_str();
+  import_cmd->add_option("-o,--output", args->output, "output clip .npz")->required();
+  import_cmd
+      ->add_option("--fps-in", args->fps_in,
+                   "input frame rate (CSV default 30; overrides an npz's fps)")
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  import_cmd->add_option("--fps", args->fps_out, "output frame rate")
+      ->capture_default_str()
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
   auto* start =
-      import->add_option("--start", args->start, "first second of the window (inclusive)");
-  auto* end = import->add_option("--end", args->end, "end of the window in seconds (exclusive)");
-  auto* frames = import->add_option(
+      import_cmd->add_option("--start", args->start, "first second of the window (inclusive)")
+          ->check(Between(0, motion::kMaxClipFrames / motion::kMinFps, "s"));
+  auto* end = import_cmd->add_option("--end", args->end, "end of the window in seconds (exclusive)")
+                  ->check(Between(0, motion::kMaxClipFrames / motion::kMinFps, "s"));
+  auto* frames = import_cmd->add_option(
       "--frames", args->frames, "window of input frames A:B (A included, B excluded, like Python)");
   frames->excludes(start)->excludes(end);
-  import->add_option("--model", args->model,
-                     "MJCF for forward kinematics (default configs/robots/g1_29dof.xml)");
-  import->add_flag("--no-fk", args->no_fk, "do not fill body poses by forward kinematics");
-  import->add_flag("--store", args->store,
-                   "write the npz uncompressed (np.savez) instead of deflated");
-  import->callback([args] {
-    if (args->output.size() < 4 || !args->output.ends_with(".npz")) {
-      Fail("-o {}: the output must be an .npz file", args->output);
-}
-RunImport(*args);
-}  // namespace dart::cli
-);
+  import_cmd->add_option("--model", args->model,
+                         "MJCF for forward kinematics (default configs/robots/g1_29dof.xml)");
+  import_cmd->add_flag("--no-fk", args->no_fk, "do not fill body poses by forward kinematics");
+  import_cmd->add_flag("--store", args->store,
+                       "write the npz uncompressed (np.savez) instead of deflated");
+  import_cmd->callback([args] { RunImport(*args); });
 
-auto file = std::make_shared<std::string>();
-auto json = std::make_shared<bool>(false);
-auto model = std::make_shared<std::string>();
-auto fps_in = std::make_shared<double>(0);
-auto* inspect = app.add_subcommand("inspect", "Summarise a clip: paths, joint ranges and limits");
-inspect->add_option("file", *file, "clip .npz (or LAFAN1 .csv)")
-    ->required()
-    ->check(CLI::ExistingFile);
-inspect->add_flag("--json", *json, "machine-readable output");
-inspect->add_option("--model", *model,
-                    "MJCF with the joint limits (default configs/robots/g1_29dof.xml)");
-inspect->add_option("--fps-in", *fps_in, "frame rate of a .csv input (default 30)");
-inspect->callback([file, json, model, fps_in] { RunInspect(*file, *json, *model, *fps_in); });
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto model = std::make_shared<std::string>();
+  auto fps_in = std::make_shared<double>(0);
+  auto* inspect = app.add_subcommand("inspect", "Summarise a clip: paths, joint ranges and limits");
+  inspect->add_option("file", *file, "clip .npz (or LAFAN1 .csv)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  inspect->add_flag("--json", *json, "machine-readable output");
+  inspect->add_option("--model", *model,
+                      "MJCF with the joint limits (default configs/robots/g1_29dof.xml)");
+  inspect->add_option("--fps-in", *fps_in, "frame rate of a .csv input (default 30)")
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  inspect->callback([file, json, model, fps_in] { RunInspect(*file, *json, *model, *fps_in); });
 }
 
 }  // namespace dart::cli

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/motion/clip_io.h"
@@ -27,16 +28,23 @@ void AddRenderCommand(CLI::App& app) {
   render->add_option("clip", args->clip, "Motion clip (.npz or LAFAN1 .csv)")->required();
   render->add_option("--with", args->rollout, "A rollout clip drawn beside CLIP");
   render->add_option("-o,--output", args->output, "Output file: .png, .mp4 or .gif")->required();
-  render->add_option("--fps", args->options.fps,
-                     "Video frame rate (default: the clip's for .mp4, at most 15 for .gif)");
-  render->add_option("--width", args->options.width,
-                     "Width of one frame in px (default 400 px per view, 240 for .gif)");
-  render->add_option("--frame", args->options.frame,
-                     ".png: draw this frame only (default: a contact sheet)");
+  render
+      ->add_option("--fps", args->options.fps,
+                   "Video frame rate (default: the clip's for .mp4, at most 15 for .gif)")
+      ->check(Between(motion::kMinFps, motion::kMaxFps, "fps"));
+  render
+      ->add_option("--width", args->options.width,
+                   "Width of one frame in px (default 400 px per view, 240 for .gif)")
+      ->check(Between(16, 4096, "px"));
+  render
+      ->add_option("--frame", args->options.frame,
+                   ".png: draw this frame only (default: a contact sheet)")
+      ->check(Between(0, motion::kMaxClipFrames));
   render
       ->add_option("--sheet", args->options.sheet_frames,
                    ".png contact sheet: number of evenly spaced frames")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(1, 100));
   render->add_option("--model", args->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
   render->callback([args] {
     const robot::RobotModel model =

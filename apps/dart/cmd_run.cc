@@ -8,8 +8,9 @@
 //   4. evaluates every seed in physics with the configured tracker (rollout, every fitness term,
 //      achieved goal) into runs/<name>/rollouts/ and report/eval_<seed>.json, with a picture of
 //      reference and rollout side by side (report/eval_<seed>.png),
-//   5. starts the embedded services on DDS (every service in this one process), lets them
-//      exchange jobs and results, and records what the monitor sees,
+//   5. starts the embedded services on DDS (every service in this one process; today the
+//      stand-ins of dart/dds/demo_services.h, which the pipeline services replace) and records
+//      the DDS graph the monitor sees,
 //   6. writes runs/<name>/report/metrics.json.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -30,6 +31,7 @@
 #include "dart/core/paths.h"
 #include "dart/core/version.h"
 #include "dart/dds/demo_services.h"
+#include "dart/dds/participant.h"
 #include "dart/dds/service_runner.h"
 #include "dart/feasibility/clip_feasibility.h"
 #include "dart/fitness/fitness_function.h"
@@ -126,11 +128,13 @@ RunSpec ReadSpec(const Config& cfg) {
     spec.authored_tracker_options.emplace(task, per_task.Section(task));
     tracking::MakeTracker(spec.tracker, spec.authored_tracker_options.at(task));
   }
-  const Config dds = cfg.Section("dds");
-  spec.domain = static_cast<int>(dds.GetInt("domain", 0, Range::Between(0, 232)));
-  if (const char* env = std::getenv("DART_DOMAIN"); env && *env) spec.domain = std::atoi(env);
-  spec.profile = dds.GetString("profile", "default");
-  spec.discovery_s = dds.GetDouble("discovery_s", 2.0, Range::Between(0.1, 60));
+  const Config bus = cfg.Section("dds");
+  // $DART_DOMAIN wins over the file; both are checked here, before any work.
+  spec.domain = dds::DomainIdFromEnv(
+      static_cast<int>(bus.GetInt("domain", 0, Range::Between(0, dds::kMaxDomainId))));
+  spec.profile = bus.GetString("profile", "default");
+  dds::ResolveProfile(spec.profile);  // a missing profile fails now, not after the evaluations
+  spec.discovery_s = bus.GetDouble("discovery_s", 2.0, Range::Between(0.1, 60));
   cfg.CheckNoUnknownKeys();
   return spec;
 }

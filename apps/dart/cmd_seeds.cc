@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
@@ -55,30 +56,11 @@ struct CheckArgs {
   bool json = false;
 };
 
-Eigen::VectorXd ParseGoal(const std::string& text, int dims) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      Fail("--goal '{}': expected {} comma-separated numbers", text, dims);
-    }
-  }
-  if (static_cast<int>(v.size()) != dims) {
-    Fail("--goal '{}': expected {} comma-separated numbers, got {}", text, dims, v.size());
-  }
-  return Eigen::Map<Eigen::VectorXd>(v.data(), dims);
-}
-
 void RunMake(const MakeArgs& a) {
   const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a.task);
   const seeds::SeedOptions options = seeds::SeedOptions::Load(a.config);
   std::vector<Eigen::VectorXd> goals;
-  for (const auto& g : a.goals) goals.push_back(ParseGoal(g, task->dims()));
+  for (const auto& g : a.goals) goals.push_back(task->ParseGoal(g, "--goal"));
   const robot::RobotModel robot = robot::RobotModel::Load();
   const std::vector<seeds::Seed> made = seeds::MakeSeeds(*task, goals, robot, options);
   const auto paths = seeds::WriteSeeds(made, a.output);
@@ -415,13 +397,16 @@ void AddSeedsCommands(CLI::App& app) {
   p->add_option("--distances", panel->distances,
                 "Goal distances from the seed origin, m (hand-off: presenting distances; "
                 "default: 6 across the seed range, 3 for the hand-off)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(Between(0, 20, "m"));
   p->add_option("--angles", panel->angles,
                 "Goal angles, deg (push, kick, pick_place; default -25,0,25)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(Between(-180, 180, "deg"));
   p->add_option("--heights", panel->heights,
                 "Hand-off goal heights, m (default: 3 across the seed range)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(Between(0, 3, "m"));
   p->add_option("--config", panel->config, "Seed options (default configs/seeds/default.yaml)");
   p->add_option("--tracker", panel->tracker, "Tracker (docs/control.md)");
   p->add_option("--tracker-config", panel->tracker_config,

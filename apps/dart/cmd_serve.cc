@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/dds/demo_services.h"
@@ -67,7 +68,8 @@ void AddServeCommand(CLI::App& app) {
   for (const auto& [name, factory] : ServiceKinds()) names.push_back(name);
   cmd->add_option("kind", args->kind, "Service kind")->required()->check(CLI::IsMember(names));
   cmd->add_option("--id", args->id, "Service id (default: <kind>-<host>-<pid>)");
-  cmd->add_option("--domain", args->domain, "DDS domain id (default: $DART_DOMAIN or 0)");
+  cmd->add_option("--domain", args->domain, "DDS domain id (default: $DART_DOMAIN or 0)")
+      ->check(Between(0, dds::kMaxDomainId));
   cmd->add_option("--profile", args->profile,
                   "DDS profile: default, loopback, discovery_server or FILE.xml[#name]")
       ->capture_default_str();

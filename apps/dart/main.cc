@@ -1,12 +1,9 @@
 // dart: one command-line program in front of the whole pipeline, the way git or ros2 front theirs.
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-#include <exception>
-
+#include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/blas_check.h"
-#include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/core/version.h"
 
@@ -40,16 +37,6 @@ int main(int argc, char** argv) {
   dart::cli::AddMotionCommands(app);
   dart::cli::AddRobotCommands(app);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const dart::Error& e) {
-    std::fprintf(stderr, "dart: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dart: internal error: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+  dart::cli::RequireFiniteNumbers(app);
+  return dart::cli::RunCommandLine(app, argc, argv);
 }

@@ -82,8 +82,8 @@ int DomainIdFromEnv(int fallback) {
   if (env == nullptr || *env == '\0') return fallback;
   char* end = nullptr;
   const long value = std::strtol(env, &end, 10);
-  if (*end != '\0' || value < 0 || value > 232) {
-    Fail("DART_DOMAIN='{}': expected a DDS domain id in 0..232", env);
+  if (end == env || *end != '\0' || value < 0 || value > kMaxDomainId) {
+    Fail("DART_DOMAIN='{}': expected a DDS domain id in 0..{}", env, kMaxDomainId);
   }
   return static_cast<int>(value);
 }
@@ -159,8 +159,8 @@ bool LoadQosProfiles() {
 }
 
 std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& options) {
-  if (options.domain_id < 0 || options.domain_id > 232) {
-    Fail("DDS domain id {}: expected 0..232", options.domain_id);
+  if (options.domain_id < 0 || options.domain_id > kMaxDomainId) {
+    Fail("DDS domain id {}: expected 0..{}", options.domain_id, kMaxDomainId);
   }
   LoadQosProfiles();
   const ProfileRef ref = ResolveProfile(options.profile);

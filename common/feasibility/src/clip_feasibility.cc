@@ -8,11 +8,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "dart/core/error.h"
 #include "dart/feasibility/nnls.h"
 #include "dart/motion/finite_difference.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/tasks/contact_pairs.h"
 
 namespace dart::feasibility {
@@ -23,31 +23,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kCorners = 4;
 constexpr std::array<const char*, 2> kFootGeoms = {"left_foot_collision", "right_foot_collision"};
 constexpr std::array<const char*, 2> kHands = {"left_hand", "right_hand"};
-
-// "x y z" of a metadata key, when present and well formed.
-std::optional<Vec3> MetadataVector(const motion::Clip& clip, const std::string& key,
-                                   const std::string& source) {
-  const auto it = clip.metadata.find(key);
-  if (it == clip.metadata.end()) return std::nullopt;
-  std::istringstream in(it->second);
-  Vec3 v;
-  if (!(in >> v.x() >> v.y() >> v.z()) || v.minCoeff() <= 0) {
-    Fail("{}: metadata {} '{}' is not three positive lengths", source, key, it->second);
-  }
-  return v;
-}
-
-std::optional<double> MetadataNumber(const motion::Clip& clip, const std::string& key,
-                                     const std::string& source) {
-  const auto it = clip.metadata.find(key);
-  if (it == clip.metadata.end()) return std::nullopt;
-  std::istringstream in(it->second);
-  double v = 0;
-  if (!(in >> v) || !(v >= 0)) {
-    Fail("{}: metadata {} '{}' is not a non-negative number", source, key, it->second);
-  }
-  return v;
-}
 
 // The bottom-face corners of a box geom in world coordinates (mj_kinematics done).
 std::array<Vec3, kCorners> SoleCorners(const mjModel* m, const mjData* d, int geom) {
@@ -85,8 +60,9 @@ FeasibilityReport ScoreClip(const motion::Clip& clip, const robot::RobotModel& r
   report.source = source;
   report.options = options;
   FeasibilityOptions& opt = report.options;
-  if (auto v = MetadataVector(clip, "object_size", source)) opt.box_size = *v;
-  if (auto v = MetadataNumber(clip, "object_mass", source)) opt.box_mass = *v;
+  const motion::ObjectProperties object = motion::ReadObjectProperties(clip, source);
+  if (object.size) opt.box_size = *object.size;
+  if (object.mass) opt.box_mass = *object.mass;
   if (opt.pyramid.edges < 3) Fail("{}: a friction pyramid needs at least 3 edges", source);
 
   // A copy of the model without contacts or other constraints: what remains of qfrc_inverse

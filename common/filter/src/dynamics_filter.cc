@@ -8,7 +8,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 
 #include "dart/balance/preview_controller.h"
 #include "dart/balance/support_polygon.h"
@@ -17,6 +16,7 @@
 #include "dart/kinematics/clip_ik.h"
 #include "dart/kinematics/whole_body_ik.h"
 #include "dart/motion/forward_kinematics.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/tasks/contact_pairs.h"
 
 namespace dart::filter {
@@ -161,17 +161,6 @@ double LowestCorner(const FootGeometry& foot, const Vec3& sole, const Mat3& rot)
   double low = std::numeric_limits<double>::infinity();
   for (const Vec3& c : foot.corners) low = std::min(low, (sole + rot * c).z());
   return low;
-}
-
-std::optional<Vec3> MetadataSize(const motion::Clip& clip) {
-  const auto it = clip.metadata.find("object_size");
-  if (it == clip.metadata.end()) return std::nullopt;
-  std::istringstream in(it->second);
-  Vec3 v;
-  if (!(in >> v.x() >> v.y() >> v.z()) || v.minCoeff() <= 0) {
-    Fail("filter: metadata object_size '{}' is not three positive lengths", it->second);
-  }
-  return v;
 }
 
 // The cleaned feet: per frame, the sole target pose and the stance flags.
@@ -424,7 +413,7 @@ HandsPlan PlanHands(const motion::Clip& clip, const std::vector<FrameKin>& ref,
   const int frames = static_cast<int>(ref.size());
   HandsPlan plan;
   const bool active = options.hands_on_box && clip.has_object();
-  const std::optional<Vec3> meta = MetadataSize(clip);
+  const std::optional<Vec3> meta = motion::ReadObjectProperties(clip, "filter").size;
   const Vec3 size = box ? box->size : meta ? *meta : options.scoring.box_size;
   const Vec3 detect = meta ? *meta : size;
   const HandOptions& ho = options.hands;

@@ -4,6 +4,7 @@
 
 #include "dart/core/error.h"
 #include "dart/motion/g1_joints.h"
+#include "dart/motion/object_metadata.h"
 
 namespace dart::motion {
 namespace {
@@ -68,12 +69,29 @@ Eigen::Quaterniond Clip::BodyQuat(int t, int b) const {
   return QuatFromWxyz(body_quat_w.row(t).data() + 4 * b);
 }
 
-void ValidateClip(Clip& clip, const std::string& source) {
-  if (!std::isfinite(clip.fps) || clip.fps <= 0) {
-    Fail("{}: fps must be a positive number, got {}", source, clip.fps);
+void CheckFps(double fps, const std::string& what) {
+  if (!std::isfinite(fps) || fps < kMinFps || fps > kMaxFps) {
+    Fail("{}: frame rate {} is outside the accepted range [{}, {}] fps", what, fps, kMinFps,
+         kMaxFps);
   }
+}
+
+void ValidateClip(Clip& clip, const std::string& source) {
+  CheckFps(clip.fps, source);
   const Eigen::Index t = clip.joint_pos.rows();
   if (t == 0) Fail("{}: empty clip (0 frames)", source);
+  if (t > kMaxClipFrames) {
+    Fail("{}: {} frames, more than the {} a clip may have", source, t, kMaxClipFrames);
+  }
+  if (clip.body_pos_w.cols() > 3 * kMaxClipBodies) {
+    Fail("{}: {} bodies, more than the {} a clip may have", source, clip.body_pos_w.cols() / 3,
+         kMaxClipBodies);
+  }
+  if (clip.contacts.cols() > kMaxClipContacts) {
+    Fail("{}: {} contact columns, more than the {} a clip may have", source, clip.contacts.cols(),
+         kMaxClipContacts);
+  }
+  ReadObjectProperties(clip, source);
   CheckShape(clip.joint_pos, "joint_pos", t, kG1NumJoints, source);
   CheckShape(clip.root_pos, "root_pos", t, 3, source);
   CheckShape(clip.root_quat, "root_quat", t, 4, source);

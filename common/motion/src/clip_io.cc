@@ -116,9 +116,16 @@ std::map<std::string, std::string> ParseMetadata(const NpyArray& a, const std::s
          a.ShapeString());
   }
   const std::string text = a.ToStrings().at(0);
+  // Values nested deeper than this are refused while parsing: writing them back (dump) recurses.
+  constexpr int kMaxDepth = 16;
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::json::parse(text, [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+      if (depth > kMaxDepth) {
+        Fail("{}: 'metadata' nests deeper than {} levels", file, kMaxDepth);
+      }
+      return true;
+    });
   } catch (const nlohmann::json::exception& e) {
     Fail("{}: 'metadata' is not valid JSON: {}", file, e.what());
   }
@@ -158,9 +165,7 @@ Clip ReadClipNpz(const fs::path& path) {
   if (fps.size() != 1)
     Fail("{}: 'fps' must hold one number, has shape {}", file, fps.ShapeString());
   clip.fps = fps.ToDoubles()[0];
-  if (!std::isfinite(clip.fps) || clip.fps <= 0) {
-    Fail("{}: fps must be a positive number, got {}", file, clip.fps);
-  }
+  CheckFps(clip.fps, file + ": 'fps'");
 
   const NpyArray& jp = Require(e, "joint_pos", file);
   if (jp.ndim() != 2) {
@@ -168,6 +173,10 @@ Clip ReadClipNpz(const fs::path& path) {
   }
   const int64_t frames = jp.shape[0];
   if (frames == 0) Fail("{}: empty clip (joint_pos has 0 frames)", file);
+  if (frames > kMaxClipFrames) {
+    Fail("{}: joint_pos has {} frames, more than the {} a clip may have", file, frames,
+         kMaxClipFrames);
+  }
   const int64_t cols = jp.shape[1];
 
   // Joint names, when present, fix the joint count; otherwise the column count does.
@@ -206,6 +215,10 @@ Clip ReadClipNpz(const fs::path& path) {
            body_pos->ShapeString());
     }
     const int64_t b = body_pos->shape[1];
+    if (b > kMaxClipBodies) {
+      Fail("{}: body_pos_w has {} bodies, more than the {} a clip may have", file, b,
+           kMaxClipBodies);
+    }
     clip.body_pos_w = FrameMatrix(*body_pos, "body_pos_w", file, frames, {b, 3});
     clip.body_quat_w = FrameMatrix(*body_quat, "body_quat_w", file, frames, {b, 4});
     if (const NpyArray* v = Find(e, "body_lin_vel_w")) {
@@ -246,6 +259,10 @@ Clip ReadClipNpz(const fs::path& path) {
   }
 
   if (const NpyArray* c = Find(e, "contacts")) {
+    if (c->ndim() == 2 && c->shape[1] > kMaxClipContacts) {
+      Fail("{}: contacts has {} columns, more than the {} a clip may have", file, c->shape[1],
+           kMaxClipContacts);
+    }
     clip.contacts = FrameMatrix(*c, "contacts", file, frames, {-1});
     if (const NpyArray* names = Find(e, "contact_names")) {
       clip.contact_names = Strings(*names, "contact_names", file);
@@ -320,7 +337,7 @@ void WriteClipNpz(const Clip& input, const fs::path& path, bool compress) {
 Clip ReadLafanCsv(const fs::path& path, double fps) {
   const std::string file = path.string();
   if (!fs::exists(path)) Fail("{}: file not found", file);
-  if (!std::isfinite(fps) || fps <= 0) Fail("{}: fps must be positive, got {}", file, fps);
+  CheckFps(fps, file);
   std::ifstream in(path);
   if (!in) Fail("{}: cannot open file", file);
   constexpr int kColumns = kRootColumns + kG1NumJoints;
@@ -338,6 +355,9 @@ Clip ReadLafanCsv(const fs::path& path, double fps) {
       fields.push_back(rest.substr(0, comma));
       if (comma == std::string_view::npos) break;
       rest.remove_prefix(comma + 1);
+    }
+    if (values.size() / kColumns >= static_cast<size_t>(kMaxClipFrames)) {
+      Fail("{}:{}: more than the {} frames a clip may have", file, line_no, kMaxClipFrames);
     }
     if (fields.size() != kColumns) {
       Fail("{}:{}: {} columns, expected {} (root x y z, root quat x y z w, 29 joints)", file,

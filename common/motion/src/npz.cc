@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 #include <zip.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -21,6 +22,8 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "npy IO assumes a little-endian host");
 
 constexpr char kMagic[] = "\x93NUMPY";
+constexpr int64_t kReadChunk = int64_t{1} << 20;  // bytes read from a zip entry at a time
+constexpr int64_t kMaxDeflateRatio = 1032;        // deflate's largest expansion
 constexpr size_t kMagicSize = 6;
 
 const char* DTypeName(DType d) {
@@ -274,6 +277,42 @@ std::string ZipErrorText(int code) {
   return text;
 }
 
+// The uncompressed size a zip entry declares, checked against what the archive can hold before
+// anything is allocated: stored entries are their compressed bytes, deflate expands at most
+// ~1032:1, and no entry may exceed kMaxNpyBytes (npz.h).
+int64_t CheckedEntrySize(const zip_stat_t& st, int64_t file_size, const std::string& what) {
+  constexpr zip_uint64_t kNeeded = ZIP_STAT_SIZE | ZIP_STAT_COMP_SIZE | ZIP_STAT_COMP_METHOD;
+  if ((st.valid & kNeeded) != kNeeded) Fail("{}: zip entry without sizes", what);
+  if (st.size > static_cast<zip_uint64_t>(kMaxNpyBytes)) {
+    Fail("{}: zip entry declares {} bytes, more than the {} an array may hold", what, st.size,
+         kMaxNpyBytes);
+  }
+  if (st.comp_size > static_cast<zip_uint64_t>(file_size)) {
+    Fail("{}: zip entry declares {} compressed bytes but the file has {}", what, st.comp_size,
+         file_size);
+  }
+  const auto size = static_cast<int64_t>(st.size);
+  const auto packed = static_cast<int64_t>(st.comp_size);
+  if (st.comp_method == ZIP_CM_STORE) {
+    if (size != packed) {
+      Fail("{}: stored zip entry declares {} bytes but holds {}", what, size, packed);
+    }
+  } else if (st.comp_method == ZIP_CM_DEFLATE) {
+    if (size > packed * kMaxDeflateRatio + 64) {
+      Fail(
+          "{}: zip entry declares {} bytes from {} compressed ones, more than deflate can expand "
+          "to",
+          what, size, packed);
+    }
+  } else {
+    Fail(
+        "{}: zip compression method {} is not supported (np.savez stores, np.savez_compressed "
+        "deflates)",
+        what, st.comp_method);
+  }
+  return size;
+}
+
 }  // namespace
 
 int64_t NpyArray::size() const {
@@ -434,9 +473,21 @@ NpyArray DecodeNpy(std::span<const uint8_t> data, const std::string& what) {
   NpyArray a;
   SetDType(a, parsed.descr, what);
   a.shape = parsed.shape;
-  const size_t need = static_cast<size_t>(a.size() * a.item_size);
+  if (a.ndim() > kMaxNpyDims) {
+    Fail("{}: npy array has {} dimensions, at most {} are supported", what, a.ndim(), kMaxNpyDims);
+  }
+  // The byte count, computed without overflow and bounded before anything is allocated.
   const size_t have = data.size() - offset - header_len;
-  if (have < need) {
+  int64_t need = a.item_size;
+  bool too_large = need > kMaxNpyBytes;
+  for (const int64_t dim : a.shape) {
+    too_large = too_large || __builtin_mul_overflow(need, dim, &need) || need > kMaxNpyBytes;
+  }
+  if (too_large) {
+    Fail("{}: npy shape {} {} declares more than {} bytes (the entry holds {})", what,
+         a.ShapeString(), a.Descr(), kMaxNpyBytes, have);
+  }
+  if (have < static_cast<size_t>(need)) {
     Fail("{}: truncated .npy data: shape {} {} needs {} bytes, file has {}", what, a.ShapeString(),
          a.Descr(), need, have);
   }
@@ -464,12 +515,16 @@ NpzEntries ReadNpz(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) Fail("{}: file not found", file);
   if (std::filesystem::is_directory(path)) Fail("{}: is a directory, not an .npz file", file);
+  std::error_code size_error;
+  const auto file_size = static_cast<int64_t>(std::filesystem::file_size(path, size_error));
+  if (size_error) Fail("{}: cannot read its size: {}", file, size_error.message());
   int code = 0;
   ZipPtr zip(zip_open(file.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code));
   if (!zip) {
     Fail("{}: not a valid .npz (zip) archive, or truncated: {}", file, ZipErrorText(code));
   }
   NpzEntries entries;
+  int64_t total = 0;
   const zip_int64_t count = zip_get_num_entries(zip.get(), 0);
   for (zip_int64_t i = 0; i < count; ++i) {
     zip_stat_t st;
@@ -480,23 +535,32 @@ NpzEntries ReadNpz(const std::filesystem::path& path) {
     std::string name = st.name ? st.name : "";
     if (name.empty() || name.back() == '/') continue;
     const std::string what = fmt::format("{}: {}", file, name);
-    if (!(st.valid & ZIP_STAT_SIZE)) Fail("{}: zip entry without a size", what);
-    if (st.size > (zip_uint64_t{1} << 36))
-      Fail("{}: zip entry too large ({} bytes)", what, st.size);
+    const int64_t size = CheckedEntrySize(st, file_size, what);
+    total += size;
+    if (total > kMaxNpzBytes) {
+      Fail("{}: the archive's entries declare more than {} bytes in all", what, kMaxNpzBytes);
+    }
     zip_file_t* zf = zip_fopen_index(zip.get(), static_cast<zip_uint64_t>(i), 0);
     if (!zf) Fail("{}: cannot open zip entry: {}", what, zip_strerror(zip.get()));
-    std::vector<uint8_t> data(static_cast<size_t>(st.size));
-    zip_int64_t got = 0;
-    while (static_cast<zip_uint64_t>(got) < st.size) {
-      const zip_int64_t n = zip_fread(zf, data.data() + got, st.size - got);
+    // Grown as the data arrives: a declared size is a claim, not an allocation.
+    std::vector<uint8_t> data;
+    data.reserve(static_cast<size_t>(std::min<int64_t>(size, kReadChunk)));
+    int64_t got = 0;
+    bool failed = false;
+    while (got < size) {
+      const int64_t want = std::min<int64_t>(size - got, kReadChunk);
+      data.resize(static_cast<size_t>(got + want));
+      const zip_int64_t n = zip_fread(zf, data.data() + got, static_cast<zip_uint64_t>(want));
+      if (n < 0) failed = true;
       if (n <= 0) break;
       got += n;
     }
-    const std::string read_error = got < 0 ? "" : zip_file_strerror(zf);
+    data.resize(static_cast<size_t>(got));
+    const std::string read_error = failed ? zip_file_strerror(zf) : "";
     zip_fclose(zf);
-    if (static_cast<zip_uint64_t>(got) != st.size) {
-      Fail("{}: corrupt or truncated zip entry (read {} of {} bytes): {}", what, got, st.size,
-           read_error);
+    if (got != size) {
+      Fail("{}: corrupt or truncated zip entry: it declares {} bytes but holds {}{}", what, size,
+           got, read_error.empty() ? "" : ": " + read_error);
     }
     if (name.size() > 4 && name.ends_with(".npy")) name.resize(name.size() - 4);
     entries[name] = DecodeNpy(data, what);

@@ -57,11 +57,18 @@ RowMatrix Nearest(const RowMatrix& m, const std::vector<Sample>& samples) {
 }  // namespace
 
 Clip Resample(const Clip& clip, double fps) {
-  if (!std::isfinite(fps) || fps <= 0) Fail("resample: target fps must be positive, got {}", fps);
+  CheckFps(fps, "resample: target");
+  CheckFps(clip.fps, "resample: source");
   if (std::abs(fps - clip.fps) < 1e-12 || clip.frames() == 0) return clip;
   const Eigen::Index t = clip.frames();
-  const auto n = static_cast<Eigen::Index>(
-      std::floor(static_cast<double>(t - 1) * fps / clip.fps + kTimeEps) + 1);
+  const double frames = std::floor(static_cast<double>(t - 1) * fps / clip.fps + kTimeEps) + 1;
+  if (frames > kMaxClipFrames) {
+    Fail(
+        "resample: {} frames at {} fps would make {} frames at {} fps, more than the {} a clip "
+        "may have",
+        t, clip.fps, frames, fps, kMaxClipFrames);
+  }
+  const auto n = static_cast<Eigen::Index>(frames);
   std::vector<Sample> samples;
   samples.reserve(static_cast<size_t>(n));
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -90,9 +97,8 @@ Clip Resample(const Clip& clip, double fps) {
 Clip ImportClip(const std::filesystem::path& path, const ImportOptions& options,
                 const mjModel* fk_model) {
   const std::string file = path.string();
-  if (options.fps_in < 0 || !std::isfinite(options.fps_in)) {
-    Fail("{}: --fps-in must be positive, got {}", file, options.fps_in);
-  }
+  if (options.fps_in != 0) CheckFps(options.fps_in, file + ": input frame rate (--fps-in)");
+  CheckFps(options.fps_out, file + ": output frame rate (--fps)");
   Clip clip = ReadClip(path, options.fps_in > 0 ? options.fps_in : 30.0);
   if (options.fps_in > 0) clip.fps = options.fps_in;
   const int t = clip.frames();

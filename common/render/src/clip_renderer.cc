@@ -1,15 +1,14 @@
 #include "dart/render/clip_renderer.h"
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include "dart/core/error.h"
+#include "dart/motion/object_metadata.h"
 
 namespace dart::render {
 namespace {
@@ -95,24 +94,11 @@ std::vector<cv::Vec3d> CylinderRims(const cv::Vec3d& pos, const cv::Matx33d& rot
   return points;
 }
 
-cv::Vec3d ParseBoxSize(const motion::Clip& clip, const std::string& label) {
-  const auto it = clip.metadata.find("object_size");
-  if (it == clip.metadata.end())
-    return {kDefaultBoxSize[0], kDefaultBoxSize[1], kDefaultBoxSize[2]};
-  std::string text = it->second;
-  for (char& c : text) {
-    if (c == ',' || c == '[' || c == ']') c = ' ';
+cv::Vec3d BoxSize(const motion::Clip& clip, const std::string& label) {
+  if (const auto size = motion::ReadObjectProperties(clip, label).size) {
+    return {size->x(), size->y(), size->z()};
   }
-  std::istringstream in(text);
-  cv::Vec3d size;
-  if (!(in >> size[0] >> size[1] >> size[2]) || size[0] <= 0 || size[1] <= 0 || size[2] <= 0) {
-    spdlog::warn(
-        "{}: metadata object_size '{}' is not three positive lengths; drawing the "
-        "default {} x {} x {} m box",
-        label, it->second, kDefaultBoxSize[0], kDefaultBoxSize[1], kDefaultBoxSize[2]);
-    return {kDefaultBoxSize[0], kDefaultBoxSize[1], kDefaultBoxSize[2]};
-  }
-  return size;
+  return {kDefaultBoxSize[0], kDefaultBoxSize[1], kDefaultBoxSize[2]};
 }
 
 int FrameAt(const motion::Clip& clip, double time) {
@@ -185,7 +171,7 @@ ClipRenderer::ClipRenderer(const robot::RobotModel& model, std::vector<RenderPan
       }
       heading_ = (c == 0 && s == 0) ? 0.0 : std::atan2(s, c);
     }
-    box_sizes_.push_back(ParseBoxSize(clip, panel.label));
+    box_sizes_.push_back(BoxSize(clip, panel.label));
   }
   // The robot's collision geoms (group 3), coloured by side.
   for (int g = 0; g < m->ngeom; ++g) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "dart/core/error.h"
@@ -12,6 +11,7 @@
 #include "dart/kinematics/whole_body_ik.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/motion/g1_joints.h"
+#include "dart/motion/object_metadata.h"
 
 namespace dart::seeds {
 namespace {
@@ -36,14 +36,10 @@ int Column(const motion::Clip& clip, const std::string& name) {
   return -1;
 }
 
-Eigen::Vector3d BoxSize(const motion::Clip& clip, const tasks::Task& task) {
-  const auto it = clip.metadata.find("object_size");
-  if (it != clip.metadata.end()) {
-    std::istringstream in(it->second);
-    Eigen::Vector3d s;
-    if (in >> s.x() >> s.y() >> s.z()) return s;
-  }
-  return task.spec().box ? task.spec().box->size : Eigen::Vector3d(0.32, 0.30, 0.30);
+Eigen::Vector3d BoxSize(const motion::Clip& clip, const tasks::Task& task,
+                        const std::string& source) {
+  if (const auto size = motion::ReadObjectProperties(clip, source).size) return *size;
+  return task.spec().box ? task.spec().box->size : tasks::BoxSpec{}.size;
 }
 
 }  // namespace
@@ -62,7 +58,7 @@ SeedCheck CheckSeedClip(const motion::Clip& clip, const tasks::Task& task,
   c.duration = clip.duration();
   const kinematics::WholeBodyIk ik(robot);
   const int frames = clip.frames();
-  const Eigen::Vector3d half = 0.5 * BoxSize(clip, task);
+  const Eigen::Vector3d half = 0.5 * BoxSize(clip, task, source);
 
   // Stance: the clip's contact columns, else the sole within 1 cm of the floor.
   const int stance_col[2] = {Column(clip, "left_foot_floor"), Column(clip, "right_foot_floor")};

@@ -19,6 +19,7 @@
 #include "dart/kinematics/whole_body_ik.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/tasks/task_registry.h"
 
 namespace dart::seeds {
@@ -836,9 +837,7 @@ motion::Clip Finish(const tasks::Task& task, const robot::RobotModel& robot,
   clip.metadata["source"] = "dart seeds";
   clip.metadata["task"] = task.name();
   const tasks::BoxSpec& box = *task.spec().box;
-  clip.metadata["object_size"] = fmt::format("{} {} {}", box.size.x(), box.size.y(), box.size.z());
-  clip.metadata["object_mass"] = fmt::format("{}", box.mass);
-  clip.metadata["object_friction"] = fmt::format("{}", box.friction);
+  motion::WriteObjectProperties(box.size, box.mass, box.friction, clip);
   const int frames = clip.frames();
   if (options.filter) {
     filter::FilterOptions fo = filter::FilterOptions::FromConfig(

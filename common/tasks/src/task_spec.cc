@@ -1,6 +1,7 @@
 #include "task_spec.h"
 
 #include "dart/core/error.h"
+#include "dart/motion/object_metadata.h"
 
 namespace dart::tasks {
 namespace {
@@ -78,11 +79,15 @@ TaskSpec ReadTaskSpec(const TaskEntry& entry, const Config& config) {
     BoxSpec b;
     box.Declare({"size"});
     if (box.Has("size")) {
-      const std::vector<double> size = box.GetDoubles("size", 3, Range::Between(0.01, 2.0));
+      const std::vector<double> size =
+          box.GetDoubles("size", 3, Range::Between(motion::kMinObjectSize, motion::kMaxObjectSize));
       b.size = Eigen::Vector3d(size[0], size[1], size[2]);
     }
-    b.mass = box.GetDouble("mass", b.mass, Range::Between(0.01, 100.0));
-    b.friction = box.GetDouble("friction", b.friction, Range::Between(0.0, 5.0));
+    b.mass = box.GetDouble("mass", b.mass,
+                           Range::Between(motion::kMinObjectMass, motion::kMaxObjectMass));
+    b.friction =
+        box.GetDouble("friction", b.friction,
+                      Range::Between(motion::kMinObjectFriction, motion::kMaxObjectFriction));
     spec.box = b;
 
     const Config contacts = config.Section("contacts", /*optional=*/true);

@@ -3,60 +3,30 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <sstream>
 
 #include "dart/core/error.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/sim/scene.h"
 
 namespace dart::tracking {
-namespace {
-
-std::optional<double> MetadataNumber(const motion::Clip& clip, const std::string& key) {
-  const auto it = clip.metadata.find(key);
-  if (it == clip.metadata.end()) return std::nullopt;
-  try {
-    size_t used = 0;
-    const double v = std::stod(it->second, &used);
-    if (used != it->second.size()) throw std::invalid_argument(key);
-    return v;
-  } catch (const std::exception&) {
-    Fail("clip metadata '{}' = '{}': expected a number", key, it->second);
-  }
-}
-
-std::optional<Eigen::Vector3d> MetadataVector(const motion::Clip& clip, const std::string& key) {
-  const auto it = clip.metadata.find(key);
-  if (it == clip.metadata.end()) return std::nullopt;
-  std::istringstream in(it->second);
-  Eigen::Vector3d v;
-  if (!(in >> v.x() >> v.y() >> v.z())) {
-    Fail("clip metadata '{}' = '{}': expected three numbers \"x y z\" (m)", key, it->second);
-  }
-  return v;
-}
-
-}  // namespace
-
 tasks::BoxSpec ResolveBox(const tasks::Task& task, const motion::Clip& reference,
                           const BoxOverrides& overrides) {
   tasks::BoxSpec box = task.spec().box.value_or(tasks::BoxSpec{});
-  if (auto v = MetadataVector(reference, "object_size")) box.size = *v;
-  if (auto v = MetadataNumber(reference, "object_mass")) box.mass = *v;
-  if (auto v = MetadataNumber(reference, "object_friction")) box.friction = *v;
+  const motion::ObjectProperties meta = motion::ReadObjectProperties(reference, "reference clip");
+  if (meta.size) box.size = *meta.size;
+  if (meta.mass) box.mass = *meta.mass;
+  if (meta.friction) box.friction = *meta.friction;
   if (overrides.size) box.size = *overrides.size;
   if (overrides.mass) box.mass = *overrides.mass;
   if (overrides.friction) box.friction = *overrides.friction;
-  if ((box.size.array() <= 0).any() || box.mass <= 0 || box.friction < 0) {
-    Fail("box: size {} {} {} m, mass {} kg, friction {}: sizes and mass must be > 0, friction >= 0",
-         box.size.x(), box.size.y(), box.size.z(), box.mass, box.friction);
-  }
+  motion::CheckObjectSize(box.size, "box size");
+  motion::CheckObjectMass(box.mass, "box mass");
+  motion::CheckObjectFriction(box.friction, "box friction");
   return box;
 }
 
 void StoreBox(const tasks::BoxSpec& box, motion::Clip& clip) {
-  clip.metadata["object_size"] = fmt::format("{} {} {}", box.size.x(), box.size.y(), box.size.z());
-  clip.metadata["object_mass"] = fmt::format("{}", box.mass);
-  clip.metadata["object_friction"] = fmt::format("{}", box.friction);
+  motion::WriteObjectProperties(box.size, box.mass, box.friction, clip);
 }
 
 EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,

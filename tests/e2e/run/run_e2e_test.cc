@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -59,13 +60,21 @@ TEST(DartRun, DefaultPipelineWritesEveryStage) {
     EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
     const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
     EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
-    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 0.0) << name;
-    if (name.rfind("kick_", 0) == 0) continue;
-    // Both imported seeds (the demo with the box, 10 s of the LAFAN1 walk) are tracked to the end.
+    // Every seed is tracked to the end: the demo with the box (6.48 s), 10 s of the LAFAN1 walk
+    // and the four kicks (3.18 s each, docs/seeds.md).
     EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
-    EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
+    if (name.rfind("kick_", 0) == 0) {
+      EXPECT_NEAR(eval["tracked_duration_s"].get<double>(), 3.18, 0.02) << name;
+      // Fitness measured 0.598, 0.425, 0.470, 0.374 (docs/seeds.md); +-0.03 between builds.
+      const std::map<std::string, double> kick_fitness = {
+          {"kick_00", 0.598}, {"kick_01", 0.425}, {"kick_02", 0.470}, {"kick_03", 0.374}};
+      EXPECT_NEAR(eval["fitness"].get<double>(), kick_fitness.at(name), 0.03) << name;
+    } else {
+      EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
+    }
   }
-  // The embedded services exchanged jobs and the monitor saw both and their topics.
+  // The embedded services (the stand-ins of dart/dds/demo_services.h: an echo evaluator and a
+  // probe dispatcher) joined the bus, and the monitor saw both and their topics.
   EXPECT_EQ(metrics["dds"]["services"].get<int>(), 2);
   const nlohmann::json graph = ReadJson(run / "report" / "dds_graph.json");
   bool jobs = false, results = false;

@@ -80,7 +80,7 @@ TEST(GeneratorCli, TrainGenerateAttention) {
   r = Dart("generate --ckpt " + ckpt + " --task pick_place --goal 0.5 -o " + (dir / "x").string(),
            dir);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("has 2 goal values (x,y), got 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("takes 2 values (x,y), got 1"), std::string::npos) << r.output;
   r = Dart("generate --ckpt " + ckpt + " --task push --goal 0.5,1 -o " + (dir / "x").string(), dir);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("trained for task pick_place"), std::string::npos) << r.output;

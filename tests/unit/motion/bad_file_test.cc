@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <zip.h>
 
+#include <cstring>
 #include <fstream>
 #include <limits>
 
@@ -169,11 +170,20 @@ TEST(BadFile, NonFiniteValues) {
 
 TEST(BadFile, BadFps) {
   const auto dir = TempDir();
-  for (const double fps : {0.0, -50.0, std::numeric_limits<double>::quiet_NaN()}) {
+  for (const double fps :
+       {0.0, -50.0, 1e-7, 0.5, 1001.0, 1e300, std::numeric_limits<double>::quiet_NaN(),
+        std::numeric_limits<double>::infinity()}) {
     NpzEntries e = ValidEntries(dir);
     e["fps"] = NpyArray::FromDoubles({1}, std::vector<double>{fps});
     WriteNpz(dir / "fps.npz", e);
-    ExpectError([&] { ReadClipNpz(dir / "fps.npz"); }, {"fps.npz", "fps must be a positive"});
+    ExpectError([&] { ReadClipNpz(dir / "fps.npz"); },
+                {"fps.npz", "'fps'", "outside the accepted range [1, 1000] fps"});
+  }
+  for (const double fps : {1.0, 1000.0}) {
+    NpzEntries e = ValidEntries(dir);
+    e["fps"] = NpyArray::FromDoubles({1}, std::vector<double>{fps});
+    WriteNpz(dir / "fps.npz", e);
+    EXPECT_EQ(ReadClipNpz(dir / "fps.npz").fps, fps);
   }
   NpzEntries e = ValidEntries(dir);
   e["fps"] = NpyArray::FromDoubles({2}, std::vector<double>{50, 30});
@@ -182,7 +192,111 @@ TEST(BadFile, BadFps) {
   Clip c = SmallClip();
   c.fps = 0;
   ExpectError([&] { WriteClipNpz(c, dir / "out.npz"); }, {"out.npz", "fps"});
-  ExpectError([&] { ReadLafanCsv(testing::LafanCsv(), -1); }, {"fps must be positive"});
+  ExpectError([&] { ReadLafanCsv(testing::LafanCsv(), -1); }, {"outside the accepted range"});
+  ExpectError([&] { ReadLafanCsv(testing::LafanCsv(), 1e300); }, {"outside the accepted range"});
+}
+
+// The resampler allocates (T - 1) * fps_out / fps_in + 1 frames: rates are checked first, and
+// so is the frame count they would make.
+TEST(BadFile, ImportFrameRates) {
+  const auto dir = TempDir();
+  WriteClipNpz(SmallClip(10), dir / "c.npz");
+  ImportOptions o;
+  for (const double fps : {1e-7, -3.0, 1e300, std::numeric_limits<double>::quiet_NaN()}) {
+    o.fps_in = fps;
+    ExpectError([&] { ImportClip(dir / "c.npz", o); }, {"c.npz", "--fps-in", "[1, 1000]"});
+  }
+  o = {};
+  o.fps_out = 5000;
+  ExpectError([&] { ImportClip(dir / "c.npz", o); }, {"c.npz", "--fps", "[1, 1000]"});
+  Clip slow = SmallClip(kMaxClipFrames / 500 + 2);
+  slow.fps = 1;
+  ExpectError([&] { Resample(slow, 1000); }, {"more than the 360000 a clip may have"});
+}
+
+// Shapes are range-checked and their byte counts computed without overflow.
+TEST(BadFile, HugeShapes) {
+  const auto dir = TempDir();
+  NpzEntries e = ValidEntries(dir);
+  // (2^32, 2^32) float64: the product overflows int64 (to 0 bytes) unless checked.
+  NpyArray extra;
+  extra.dtype = DType::kFloat64;
+  extra.item_size = 8;
+  extra.shape = {int64_t{1} << 32, int64_t{1} << 32};
+  std::vector<uint8_t> header = EncodeNpy(extra);  // header only: bytes is empty
+  ExpectError([&] { DecodeNpy(header, "extra.npy"); },
+              {"extra.npy", "(4294967296, 4294967296)", "declares more than"});
+  extra.shape = {int64_t{1} << 20, int64_t{1} << 20};
+  header = EncodeNpy(extra);
+  ExpectError([&] { DecodeNpy(header, "big.npy"); }, {"big.npy", "declares more than"});
+  extra.shape = {3, 4};
+  header = EncodeNpy(extra);
+  ExpectError([&] { DecodeNpy(header, "short.npy"); }, {"short.npy", "truncated"});
+  extra.shape.assign(33, 1);
+  header = EncodeNpy(extra);
+  ExpectError([&] { DecodeNpy(header, "deep.npy"); }, {"deep.npy", "33 dimensions"});
+
+  e["contacts"] = NpyArray::FromDoubles({10, 65}, std::vector<double>(650, 0.0));
+  WriteNpz(dir / "contacts.npz", e);
+  ExpectError([&] { ReadClipNpz(dir / "contacts.npz"); }, {"contacts.npz", "65 columns"});
+}
+
+// A zip entry's declared size is a claim: it is checked against the bytes the archive holds
+// before anything is allocated (a 135-byte file once made the reader zero-fill gigabytes).
+TEST(BadFile, ZipEntryDeclaringAHugeSize) {
+  const auto dir = TempDir();
+  NpzEntries e;
+  e["fps"] = NpyArray::FromDoubles({1}, std::vector<double>{50});
+  for (const bool compress : {false, true}) {
+    const fs::path path = dir / (compress ? "deflated.npz" : "stored.npz");
+    WriteNpz(path, e, compress);
+    std::string bytes = ReadBytes(path);
+    // The uncompressed size sits at offset 22 of the local header and 24 of the central one.
+    const uint32_t huge = 0xF0000000u;
+    for (const std::string& sig : {std::string("PK\x03\x04", 4), std::string("PK\x01\x02", 4)}) {
+      const size_t at = bytes.find(sig);
+      ASSERT_NE(at, std::string::npos);
+      const size_t field = at + (sig[2] == '\x03' ? 22 : 24);
+      std::memcpy(bytes.data() + field, &huge, 4);
+    }
+    WriteText(path, bytes);
+    ExpectError([&] { ReadClipNpz(path); },
+                {path.filename().string(), "fps.npy", "declares 4026531840 bytes"});
+  }
+  // A smaller lie names the entry and the bytes it really holds (once: "...: No error").
+  WriteNpz(dir / "small.npz", e, /*compress=*/true);
+  std::string bytes = ReadBytes(dir / "small.npz");
+  for (const std::string& sig : {std::string("PK\x03\x04", 4), std::string("PK\x01\x02", 4)}) {
+    const size_t at = bytes.find(sig);
+    const size_t field = at + (sig[2] == '\x03' ? 22 : 24);
+    uint32_t size = 0;
+    std::memcpy(&size, bytes.data() + field, 4);
+    size += 100;
+    std::memcpy(bytes.data() + field, &size, 4);
+  }
+  WriteText(dir / "small.npz", bytes);
+  try {
+    ReadNpz(dir / "small.npz");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& err) {
+    const std::string what = err.what();
+    EXPECT_NE(what.find("fps.npy"), std::string::npos) << what;
+    EXPECT_EQ(what.find("No error"), std::string::npos) << what;
+  }
+}
+
+// Metadata nested thousands deep once overflowed the stack when written back (found by the fuzz
+// test under ASan): refused while parsing.
+TEST(BadFile, DeeplyNestedMetadata) {
+  const auto dir = TempDir();
+  NpzEntries e = ValidEntries(dir);
+  const std::string deep = R"({"a": )" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  e["metadata"] = NpyArray::FromStrings({}, {deep});
+  WriteNpz(dir / "deep.npz", e);
+  ExpectError([&] { ReadClipNpz(dir / "deep.npz"); }, {"deep.npz", "nests deeper than 16"});
+  e["metadata"] = NpyArray::FromStrings({}, {R"({"a": [[1, 2], {"b": [3]}]})"});
+  WriteNpz(dir / "nested.npz", e);
+  EXPECT_EQ(ReadClipNpz(dir / "nested.npz").metadata.at("a"), R"([[1,2],{"b":[3]}])");
 }
 
 TEST(BadFile, EmptyClip) {

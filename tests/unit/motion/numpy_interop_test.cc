@@ -7,6 +7,7 @@
 
 #include "dart/motion/clip_io.h"
 #include "dart/motion/npz.h"
+#include "dart/test_support/skip.h"
 #include "test_util.h"
 
 namespace dart::motion {
@@ -27,7 +28,7 @@ int RunPython(const std::filesystem::path& dir, const std::string& script) {
 }
 
 TEST(NumpyInterop, NpLoadReadsOurClip) {
-  if (!HaveNumpy()) GTEST_SKIP() << kPython << " has no numpy";
+  if (!HaveNumpy()) DART_SKIP(kPython << " has no numpy");
   const auto dir = testing::TempDir();
   Clip clip = ReadClipNpz(testing::DemoNpz());
   clip.metadata["task"] = "pick_and_place";
@@ -60,7 +61,7 @@ print("numpy read ok")
 }
 
 TEST(NumpyInterop, WeReadNpSavezAndSavezCompressed) {
-  if (!HaveNumpy()) GTEST_SKIP() << kPython << " has no numpy";
+  if (!HaveNumpy()) DART_SKIP(kPython << " has no numpy");
   const auto dir = testing::TempDir();
   ASSERT_EQ(RunPython(dir, R"(
 import sys

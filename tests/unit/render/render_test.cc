@@ -13,6 +13,7 @@
 #include "dart/render/gif_file.h"
 #include "dart/render/render_file.h"
 #include "dart/test_support/shared_data.h"
+#include "dart/test_support/skip.h"
 
 namespace dart::render {
 namespace {
@@ -251,7 +252,7 @@ TEST_F(RenderTest, Mp4ReadsBackWithTheFrameCount) {
   try {
     result = RenderToFile(*model_, {{&clip, "reference"}}, path, options);
   } catch (const dart::Error& e) {
-    if (std::strstr(e.what(), "cannot write MP4")) GTEST_SKIP() << e.what();
+    if (std::strstr(e.what(), "cannot write MP4")) DART_SKIP(e.what());
     throw;
   }
   EXPECT_EQ(result.frames, 21);

@@ -16,6 +16,7 @@
 
 #include "dart/core/error.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/skip.h"
 #include "dart/test_support/temp_dir.h"
 
 namespace dart::robot {
@@ -171,7 +172,7 @@ TEST(UrdfCompare, MissingUrdfNamesTheFile) {
 // dart::robot alone may not have it).
 TEST(UrdfCompare, DartRobotCheckBinary) {
   const fs::path dart = fs::path(DART_BINARY_DIR) / "bin" / "dart";
-  if (!fs::exists(dart)) GTEST_SKIP() << dart << " is not built";
+  if (!fs::exists(dart)) DART_SKIP(dart << " is not built");
   const RunResult ok =
       RunCommand(dart.string() + " robot check --urdf " + kUrdf + " --model " + kModel + " --json");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;

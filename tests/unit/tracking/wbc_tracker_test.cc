@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <map>
+
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/motion/resample.h"
@@ -21,6 +24,16 @@ namespace {
 using testing::IkClip;
 using testing::Ramp;
 using testing::StandingClip;
+
+// Bounds below are what was measured (release build, 2026-12-17; the values match those of
+// 2026-12-13/14 in docs/control.md) plus about 30 % for numerical differences between builds and
+// machines: MuJoCo and the controller are deterministic for one binary.
+//
+// Prints a measured value beside the bound it is held to (ctest -V or a failure shows it).
+double Measured(const char* what, double value) {
+  std::printf("measured %s: %.4f\n", what, value);
+  return value;
+}
 
 // The controller alone, on the reference as given.
 WbcTrackerOptions NoFilter() {
@@ -40,8 +53,9 @@ TEST(WbcTracker, StandsWithTheRealGainsWherePlaybackFalls) {
   EXPECT_NEAR(r.rollout.root_pos(249, 2), standing.root_pos(249, 2), 0.01);
   const nlohmann::json d = wbc.Diagnostics();
   EXPECT_EQ(d["steps"].get<int>(), 249);
-  EXPECT_LT(d["max_com_error_m"].get<double>(), 0.01);
-  EXPECT_LT(d["mean_residual_force_n"].get<double>(), 3.0);  // measured 1.2 N
+  // Measured 0.4 mm and 0.53 N.
+  EXPECT_LT(Measured("max_com_error_m", d["max_com_error_m"].get<double>()), 0.0006);
+  EXPECT_LT(Measured("mean_residual_force_n", d["mean_residual_force_n"].get<double>()), 0.7);
   EXPECT_EQ(d["steps_without_contact"].get<int>(), 0);
   // The filter ran in Reset and reported.
   ASSERT_TRUE(d.contains("filter"));
@@ -131,6 +145,8 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(file.filter, code.filter);
   EXPECT_EQ(file.filter_config, code.filter_config);
   EXPECT_EQ(file.start_filtered, code.start_filtered);
+  EXPECT_EQ(file.hand_forces, code.hand_forces);
+  EXPECT_EQ(file.hand_anchor, code.hand_anchor);
 }
 
 TEST(WbcTracker, ActBeforeResetIsAnError) {
@@ -170,9 +186,9 @@ TEST(WbcTracker, TracksAFeasibleSquat) {
       [](double s) { return 0.12 * (Ramp(s, 0.5, 2.0) - Ramp(s, 2.2, 3.7)); },
       [](double) { return 0.0; });
   const Errors e = TrackAlone(squat);
-  // Measured 3.4 mm and 0.026 rad (2026-12-13).
-  EXPECT_LT(e.max_pelvis, 0.015);
-  EXPECT_LT(e.max_joint, 0.06);
+  // Measured 3.4 mm and 0.026 rad.
+  EXPECT_LT(Measured("squat max_pelvis", e.max_pelvis), 0.0045);
+  EXPECT_LT(Measured("squat max_joint", e.max_joint), 0.034);
 }
 
 // Weight over the left sole, the right foot lifted 6 cm for 1.5 s, then put down: single
@@ -191,8 +207,8 @@ TEST(WbcTracker, BalancesOnOneFoot) {
   const RolloutResult r = RunRollout(scene, wbc, lift);
   EXPECT_TRUE(r.completed) << r.reason;
   const Errors e = Compare(lift, r);
-  EXPECT_LT(e.max_pelvis, 0.015);  // measured 4.0 mm
-  EXPECT_LT(e.max_joint, 0.06);    // measured 0.024 rad
+  EXPECT_LT(Measured("lift max_pelvis", e.max_pelvis), 0.0052);  // measured 4.0 mm
+  EXPECT_LT(Measured("lift max_joint", e.max_joint), 0.031);     // measured 0.0235 rad
   // The right sole was off the floor in mid-lift (frame 120 = 2.4 s), the left one on it.
   EXPECT_EQ(r.rollout.contacts(120, 5), 0.0);
   EXPECT_EQ(r.rollout.contacts(120, 4), 1.0);
@@ -202,15 +218,16 @@ TEST(WbcTracker, BalancesOnOneFoot) {
 TEST(WbcTracker, TracksFeasibleSteppingInPlace) {
   const motion::Clip stepping = testing::SteppingClip(6);
   const Errors e = TrackAlone(stepping);
-  // Measured 8.8 mm and 0.038 rad (2026-12-13).
-  EXPECT_LT(e.max_pelvis, 0.03);
-  EXPECT_LT(e.max_joint, 0.1);
+  // Measured 8.8 mm and 0.038 rad.
+  EXPECT_LT(Measured("stepping max_pelvis", e.max_pelvis), 0.0115);
+  EXPECT_LT(Measured("stepping max_joint", e.max_joint), 0.05);
 }
 
 // The shared demo (pick-and-place, with the 0.32 x 0.30 x 0.30 m box): the filter puts the hands
 // on the box faces, the controller grips the box where it actually is, lifts it, carries it and
 // sets it down, tracked to the end without a fall. Started from the demo's own first frame
-// (start_filtered: false): from the filtered one the robot falls at 2.1 s (docs/control.md).
+// (start_filtered: false), as the default pipeline tracks it; from the filtered first frame it is
+// tracked to the end too, further from the reference (docs/control.md).
 TEST(WbcTracker, TracksTheDemoToTheEndCarryingTheBox) {
   const motion::Clip demo = testing::DemoClip();
   const auto task = tasks::LoadTask("pick_place");
@@ -219,26 +236,30 @@ TEST(WbcTracker, TracksTheDemoToTheEndCarryingTheBox) {
   const EvalReport report = EvaluateReference(*task, wbc, demo, fit);
   EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
   EXPECT_FALSE(report.rollout.fell);
-  // Held for most of the demo and lifted; measured (2026-12-14, hand_anchor: reference): 0.57 m
-  // lift, box 0.09 m from the demo's on average, set down 0.04 m from where the demo sets it.
-  EXPECT_GT(report.tracker_diagnostics["steps_with_hand_load"].get<int>(), 100);
-  EXPECT_GT(report.errors.box_max_lift, 0.3);
-  EXPECT_LT(report.errors.box_mean, 0.15);
-  EXPECT_LT(report.errors.box_final_error, 0.15);
-  // The holding hands stay near their targets on the box (measured at most 0.16 m).
+  // Held for most of the demo and lifted; measured (hand_anchor: reference): the hands loaded
+  // for 218 of 324 steps, 0.57 m lift, box 0.087 m from the demo's on average, set down 0.042 m
+  // from where the demo sets it.
+  EXPECT_GT(Measured("demo steps_with_hand_load",
+                     report.tracker_diagnostics["steps_with_hand_load"].get<int>()),
+            190);
+  EXPECT_GT(Measured("demo box_max_lift", report.errors.box_max_lift), 0.45);
+  EXPECT_LT(Measured("demo box_mean", report.errors.box_mean), 0.115);
+  EXPECT_LT(Measured("demo box_final_error", report.errors.box_final_error), 0.06);
+  // The holding hands stay near their targets on the box (measured at most 0.158 m).
   const double hand_max = report.tracker_diagnostics["max_hand_error_m"].get<double>();
   EXPECT_GT(hand_max, 0.0);
-  EXPECT_LT(hand_max, 0.25);
+  EXPECT_LT(Measured("demo hand_max", hand_max), 0.2);
   EXPECT_EQ(report.tracker_diagnostics["per_step"]["hand_error_m"].size(),
             report.tracker_diagnostics["steps"].get<size_t>());
 
   // With the hands on the box where it actually is (the old behaviour) the box ends far from
-  // where the demo sets it down (measured 0.49 m): following a sagging box lets it sag.
+  // where the demo sets it down (measured 0.492 m, 0.304 m on average): following a sagging box
+  // lets it sag.
   WbcTracker actual(WbcTrackerOptions::FromConfig(
       Config::Parse("start_filtered: false\nhand_anchor: box\n", "<test>")));
   const EvalReport on_box = EvaluateReference(*task, actual, demo, fit);
-  EXPECT_GT(on_box.errors.box_final_error, 0.3);
-  EXPECT_GT(on_box.errors.box_mean, 2.0 * report.errors.box_mean);
+  EXPECT_GT(Measured("on_box box_final_error", on_box.errors.box_final_error), 0.38);
+  EXPECT_GT(Measured("on_box box_mean", on_box.errors.box_mean), 2.0 * report.errors.box_mean);
 }
 
 // The bar: the first 10 s of the LAFAN1 walk in ../shared, filtered and tracked to the end
@@ -254,8 +275,9 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
   EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
   EXPECT_FALSE(report.rollout.fell);
-  EXPECT_LT(report.errors.pelvis_mean, 0.06);  // measured 4.1 cm mean, 13.4 cm max
-  EXPECT_GT(report.fitness.fitness, 0.0);
+  // Measured 4.14 cm mean (13.4 cm max) and fitness 0.137 (docs/control.md).
+  EXPECT_LT(Measured("lafan0 pelvis_mean", report.errors.pelvis_mean), 0.054);
+  EXPECT_NEAR(Measured("lafan0 fitness", report.fitness.fitness), 0.137, 0.04);
 }
 
 // Other walks of the same kind: later 10 s windows of the same LAFAN1 walk (faster, longer steps,
@@ -264,6 +286,9 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
 TEST(WbcTracker, TracksLaterWindowsOfTheLafanWalk) {
   const auto task = tasks::LoadTask("none");
   const fitness::FitnessFunction fit;
+  // Measured pelvis mean errors: 8.4, 18.4 and 8.8 cm (the stepping strategy lets the robot
+  // drift from the mocap's path); bounds +30 %.
+  const std::map<double, double> bound = {{10.0, 0.11}, {40.0, 0.24}, {60.0, 0.115}};
   for (const double start : {10.0, 40.0, 60.0}) {
     motion::ImportOptions io;
     io.start_s = start;
@@ -272,8 +297,8 @@ TEST(WbcTracker, TracksLaterWindowsOfTheLafanWalk) {
     WbcTracker wbc;
     const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
     EXPECT_TRUE(report.rollout.completed) << start << " s: " << report.rollout.reason;
-    // Measured 8-18 cm mean: the stepping strategy lets the robot drift from the mocap's path.
-    EXPECT_LT(report.errors.pelvis_mean, 0.25) << start << " s";
+    EXPECT_LT(Measured("later window pelvis_mean", report.errors.pelvis_mean), bound.at(start))
+        << start << " s";
   }
 }
 
@@ -282,10 +307,10 @@ TEST(WbcTracker, TracksAFeasibleForwardWalk) {
   const motion::Clip walk = testing::SteppingClip(8, 0.15, 0.45, 0.05, 0.2);
   ASSERT_GT(walk.root_pos(walk.frames() - 1, 0) - walk.root_pos(0, 0), 0.6);
   const Errors e = TrackAlone(walk);
-  // Measured 10.1 cm (drift along the walk) and 0.35 rad (the stepping strategy moves the swing
-  // feet by the capture-point error; 2026-12-13).
-  EXPECT_LT(e.max_pelvis, 0.2);
-  EXPECT_LT(e.max_joint, 0.4);
+  // Measured 10.1 cm (drift along the walk) and 0.354 rad (the stepping strategy moves the swing
+  // feet by the capture-point error).
+  EXPECT_LT(Measured("walk max_pelvis", e.max_pelvis), 0.13);
+  EXPECT_LT(Measured("walk max_joint", e.max_joint), 0.46);
 }
 
 }  // namespace

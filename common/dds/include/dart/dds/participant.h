@@ -20,6 +20,9 @@ namespace dart::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// DDS domain ids usable with the default port mapping (RTPS: 7400 + 250 * domain < 65536).
+inline constexpr int kMaxDomainId = 232;
+
 // The domain id to use: $DART_DOMAIN when set (0..232), else `fallback`. Throws dart::Error on a
 // malformed value.
 int DomainIdFromEnv(int fallback = 0);

@@ -14,6 +14,12 @@ namespace dart::motion {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// What a clip may be: every reader, the resampler and ValidateClip hold clips to these.
+inline constexpr double kMinFps = 1.0, kMaxFps = 1000.0;  // frames per second
+inline constexpr int kMaxClipFrames = 360'000;            // 2 h at 50 fps
+inline constexpr int kMaxClipBodies = 256;
+inline constexpr int kMaxClipContacts = 64;
+
 struct Clip {
   double fps = 50.0;
 
@@ -62,9 +68,13 @@ struct Clip {
 Eigen::Quaterniond QuatFromWxyz(const double* wxyz);
 void QuatToWxyz(const Eigen::Quaterniond& q, double* wxyz);
 
-// Checks shapes, finiteness, unit quaternions (normalising small drift) and fps. `source` names
-// the clip in the dart::Error (usually the file).
+// Checks fps and sizes against the limits above, shapes, finiteness, unit quaternions
+// (normalising small drift) and the object's metadata (object_metadata.h). `source` names the
+// clip in the dart::Error (usually the file).
 void ValidateClip(Clip& clip, const std::string& source);
+
+// Throws dart::Error unless kMinFps <= fps <= kMaxFps; `what` names the value (file, flag).
+void CheckFps(double fps, const std::string& what);
 
 // Frames [first, last) of a clip (all per-frame arrays sliced; metadata kept).
 Clip SliceFrames(const Clip& clip, int first, int last);

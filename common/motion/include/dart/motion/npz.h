@@ -12,6 +12,13 @@
 
 namespace dart::motion {
 
+// What a file may declare before anything is allocated: bytes of one array (an .npy, or one
+// entry of an .npz), of all entries of one .npz, and dimensions of one array. Readers check
+// declared sizes against these and against the bytes the file really holds.
+inline constexpr int64_t kMaxNpyBytes = int64_t{1} << 30;  // 1 GiB
+inline constexpr int64_t kMaxNpzBytes = int64_t{1} << 32;  // 4 GiB
+inline constexpr int kMaxNpyDims = 32;
+
 enum class DType { kFloat32, kFloat64, kInt32, kInt64, kUInt8, kBool, kUnicode };
 
 // A typed n-d array in C order: `bytes` holds shape-product items of `item_size` bytes each
@@ -58,8 +65,8 @@ NpyArray ReadNpy(const std::filesystem::path& path);
 // Entries of an .npz by name without the ".npy" suffix.
 using NpzEntries = std::map<std::string, NpyArray>;
 
-// Reads every entry, stored or deflated. Throws dart::Error naming the file if it is missing,
-// not a zip (or truncated), or holds a bad .npy.
+// Reads every entry, stored or deflated. Throws dart::Error naming the file (and the entry) if it
+// is missing, not a zip (or truncated), declares sizes it cannot hold, or holds a bad .npy.
 NpzEntries ReadNpz(const std::filesystem::path& path);
 // Writes an archive that np.load reads; `compress` deflates like np.savez_compressed.
 void WriteNpz(const std::filesystem::path& path, const NpzEntries& entries, bool compress = true);

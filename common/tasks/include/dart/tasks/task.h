@@ -64,6 +64,10 @@ class Task {
   // When the task's contacts are expected along a reference (contact_pairs.h).
   ContactSchedule ExpectedContacts(const motion::Clip& reference) const;
 
+  // A goal from text, one value per axis separated by commas (e.g. "1.0,-0.5"): every value a
+  // finite number inside its axis range. `what` names the text in the dart::Error (a flag).
+  Eigen::VectorXd ParseGoal(const std::string& text, const std::string& what) const;
+
   // A goal drawn uniformly from the seed range (rejection sampling; throws if the range is
   // empty in practice).
   Eigen::VectorXd SampleSeedGoal(std::mt19937_64& rng) const;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dart/fitness/fitness_function.h"
+#include "dart/motion/object_metadata.h"
 #include "dart/tasks/task.h"
 #include "dart/tracking/rollout.h"
 
@@ -15,11 +16,8 @@ namespace dart::tracking {
 
 // The box of a rollout, in order of precedence: explicit overrides, the reference clip's
 // metadata (object_size "x y z", object_mass, object_friction), the task's config.
-struct BoxOverrides {
-  std::optional<Eigen::Vector3d> size;
-  std::optional<double> mass;
-  std::optional<double> friction;
-};
+// Each value is range-checked (dart/motion/object_metadata.h) when the box is resolved.
+using BoxOverrides = motion::ObjectProperties;
 
 tasks::BoxSpec ResolveBox(const tasks::Task& task, const motion::Clip& reference,
                           const BoxOverrides& overrides);

@@ -1,0 +1,158 @@
+// One exit-code rule for every command (docs/architecture.md): 0 for success, --help and
+// --version; 1 for user and usage errors (bad flags and values, missing or bad files); 2 for
+// internal errors. Checked on the real binary, and on the rule itself with a command that fails
+// the way a bug would. Numeric flags reject NaN, infinities and values outside their range.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli_checks.h"
+#include "dart/core/error.h"
+#include "dart/test_support/shared_data.h"
+#include "dart/test_support/temp_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const fs::path& Dir() {
+  static const fs::path dir = dart::test_support::MakeTempDir("cli_test");
+  return dir;
+}
+
+// `dart ARGS` with `env` prepended (e.g. "DART_DOMAIN=x"), in Dir().
+Result Dart(const std::string& args, const std::string& env = "") {
+  const fs::path out = Dir() / "out.txt", err = Dir() / "err.txt";
+  const std::string cmd = "cd " + Dir().string() + " && " + env + " " + DART_BIN + " " + args +
+                          " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  return r;
+}
+
+void ExpectExit(const std::string& args, int code, const std::vector<std::string>& fragments,
+                const std::string& env = "") {
+  const Result r = Dart(args, env);
+  EXPECT_EQ(r.code, code) << "dart " << args << "\nstdout: " << r.out << "\nstderr: " << r.err;
+  for (const auto& f : fragments) {
+    EXPECT_NE((r.out + r.err).find(f), std::string::npos)
+        << "dart " << args << ": output lacks '" << f << "':\n"
+        << r.out << r.err;
+  }
+}
+
+TEST(CliExitCodes, HelpAndVersionExitZero) {
+  ExpectExit("--help", 0, {"Subcommands:", "eval"});
+  ExpectExit("--version", 0, {"dart"});
+  ExpectExit("eval --help", 0, {"--box-mass"});
+  ExpectExit("tasks list", 0, {"pick_place"});
+}
+
+TEST(CliExitCodes, UsageErrorsExitOne) {
+  ExpectExit("", 1, {"A subcommand is required"});
+  ExpectExit("no-such-command", 1, {"no-such-command"});
+  ExpectExit("eval", 1, {"clip is required"});
+  ExpectExit("tasks show push --bogus-flag", 1, {"--bogus-flag"});
+  ExpectExit("--log-level shouting tasks list", 1, {"shouting"});
+}
+
+TEST(CliExitCodes, MissingAndBadFilesExitOne) {
+  // Once CLI11's own code (105): a missing file is a user error like any other.
+  ExpectExit("inspect /nonexistent/clip.npz", 1, {"/nonexistent/clip.npz"});
+  ExpectExit("import /nonexistent/walk.csv -o out.npz", 1, {"/nonexistent/walk.csv"});
+  ExpectExit("eval /nonexistent/clip.npz", 1, {"dart: error:", "/nonexistent/clip.npz"});
+  std::ofstream(Dir() / "junk.npz") << "not a zip";
+  ExpectExit("inspect junk.npz", 1, {"dart: error:", "junk.npz", "not a valid .npz"});
+  std::ofstream(Dir() / "bad.yaml") << "a: [1, 2\n";
+  ExpectExit("config check bad.yaml", 1, {"dart: error:", "bad.yaml", "YAML syntax error"});
+}
+
+// Every floating-point flag refuses NaN and infinities; flags with a range refuse values
+// outside it. Once `--box-mass nan` and `-3` were ignored (2 kg used, exit 0) and
+// `--box-size nan ...` reached MuJoCo with a message about the robot XML.
+TEST(CliFlags, NumbersAreCheckedBeforeAnyWork) {
+  const std::string demo = dart::test_support::DemoNpz().string();
+  for (const std::string flags :
+       {"--box-mass nan", "--box-mass -3", "--box-mass 0", "--box-mass inf", "--box-mass 1e9",
+        "--box-friction nan", "--box-friction -0.5", "--box-size nan 0.3 0.3",
+        "--box-size 0.3 0.3 -1", "--start-frame -4"}) {
+    ExpectExit("eval " + demo + " --task pick_place " + flags, 1, {flags.substr(0, 10)});
+  }
+  ExpectExit("eval " + demo + " --task pick_place --box-mass nan", 1, {"not a finite number"});
+  ExpectExit("eval " + demo + " --task pick_place --box-mass -3", 1,
+             {"outside the accepted range [0.01, 100] kg"});
+  ExpectExit("import " + demo + " -o out.npz --fps-in 1e-7", 1, {"--fps-in", "[1, 1000] fps"});
+  ExpectExit("import " + demo + " -o out.npz --fps-in 1e300", 1, {"--fps-in"});
+  ExpectExit("import " + demo + " -o out.npz --fps nan", 1, {"--fps"});
+  ExpectExit("import " + demo + " -o out.npz --start -1", 1, {"--start"});
+  ExpectExit("feasibility " + demo + " --mu nan", 1, {"--mu"});
+  ExpectExit("render " + demo + " -o x.png --width 0", 1, {"--width"});
+  ExpectExit("monitor --once --window nan", 1, {"--window"});
+  ExpectExit("serve echo --domain 300 --duration 0.1", 1, {"--domain"});
+  ExpectExit("seeds panel --task kick --angles=0,nan", 1, {"--angles"});
+  ExpectExit("seeds make --task kick --goal 1.0,nan -o sm", 1, {"--goal", "not a finite number"});
+  ExpectExit("seeds make --task kick --goal 99,0 -o sm", 1,
+             {"--goal", "outside task kick's range"});
+  EXPECT_FALSE(fs::exists(Dir() / "out.npz"));
+}
+
+TEST(CliFlags, DomainFromTheEnvironmentIsCheckedBeforeAnyWork) {
+  const std::string run = "run --set run.dir=runs_domain --set run.name=never";
+  ExpectExit(run, 1, {"DART_DOMAIN='abc'"}, "DART_DOMAIN=abc");
+  ExpectExit(run, 1, {"DART_DOMAIN='300'", "0..232"}, "DART_DOMAIN=300");
+  ExpectExit(run, 1, {"DART_DOMAIN='7x'"}, "DART_DOMAIN=7x");
+  EXPECT_FALSE(fs::exists(Dir() / "runs_domain"));  // refused before the run folder existed
+  ExpectExit("monitor --once --window 0.1", 1, {"DART_DOMAIN='abc'"}, "DART_DOMAIN=abc");
+}
+
+// The rule itself, in-process: a command that throws what a bug throws exits 2.
+TEST(CliExitCodes, InternalErrorsExitTwo) {
+  for (int kind = 0; kind < 3; ++kind) {
+    CLI::App app{"test", "dart"};
+    app.require_subcommand(1);
+    double value = 0;
+    auto* cmd = app.add_subcommand("go", "");
+    cmd->add_option("--value", value);
+    cmd->callback([kind] {
+      if (kind == 0) throw std::out_of_range("vector::at");
+      if (kind == 1) throw dart::Error("a user error");
+      throw 42;  // not even an exception
+    });
+    dart::cli::RequireFiniteNumbers(app);
+    const char* argv[] = {"dart", "go"};
+    EXPECT_EQ(dart::cli::RunCommandLine(app, 2, argv), kind == 1 ? 1 : 2) << kind;
+  }
+  CLI::App app{"test", "dart"};
+  double value = 0;
+  app.add_option("--value", value);
+  dart::cli::RequireFiniteNumbers(app);
+  const char* nan_argv[] = {"dart", "--value", "nan"};
+  EXPECT_EQ(dart::cli::RunCommandLine(app, 3, nan_argv), 1);
+  const char* ok_argv[] = {"dart", "--value", "2.5"};
+  EXPECT_EQ(dart::cli::RunCommandLine(app, 3, ok_argv), 0);
+  EXPECT_EQ(value, 2.5);
+}
+
+}  // namespace
