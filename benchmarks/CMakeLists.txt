@@ -11,3 +11,6 @@ target_link_libraries(feasibility_bench PRIVATE dart::feasibility benchmark::ben
 
 add_executable(generator_bench generator_bench.cc)
 target_link_libraries(generator_bench PRIVATE dart::generator dart::robot benchmark::benchmark dart_warnings)
+
+add_executable(curriculum_bench curriculum_bench.cc)
+target_link_libraries(curriculum_bench PRIVATE dart::curriculum dart::tasks benchmark::benchmark dart_warnings)

@@ -35,7 +35,9 @@ nlohmann::json TaskJson(const tasks::Task& task) {
                          {"resolution", a.resolution},
                          {"bins", task.bins().BinsOnAxis(i)},
                          {"seed_min", s.seed.min[i]},
-                         {"seed_max", s.seed.max[i]}});
+                         {"seed_max", s.seed.max[i]},
+                         {"target_min", s.target.min[i]},
+                         {"target_max", s.target.max[i]}});
   }
   if (s.seed.origin) {
     j["seed_goal_distance"] = {{"min", s.seed.distance_min},
@@ -68,9 +70,11 @@ void PrintTask(const tasks::Task& task) {
   fmt::print("{}: {}\n  file: {}\n", s.name, tasks::FindTask(s.name).summary, s.file);
   for (int i = 0; i < task.dims(); ++i) {
     const tasks::GoalAxis& a = s.axes[i];
-    fmt::print("  goal {:<9} [{:g}, {:g}] {}  bin {:g} {} ({} bins)  seed [{:g}, {:g}]  {}\n",
-               a.name, a.min, a.max, a.unit, a.resolution, a.unit, task.bins().BinsOnAxis(i),
-               s.seed.min[i], s.seed.max[i], a.meaning);
+    fmt::print(
+        "  goal {:<9} [{:g}, {:g}] {}  bin {:g} {} ({} bins)  seed [{:g}, {:g}]  target [{:g}, "
+        "{:g}]  {}\n",
+        a.name, a.min, a.max, a.unit, a.resolution, a.unit, task.bins().BinsOnAxis(i),
+        s.seed.min[i], s.seed.max[i], s.target.min[i], s.target.max[i], a.meaning);
   }
   fmt::print("  bins: {} in all; out-of-range goals are {}\n", task.bins().NumBins(),
              s.out_of_range == tasks::OutOfRange::kClamp ? "clamped" : "rejected");

@@ -12,6 +12,11 @@ goal:
   out_of_range: reject
   height: {min: 0.7, max: 1.3}
   distance: {min: 0.25, max: 0.55}
+target:
+  # The region a run is meant to cover (coverage counts its bins; the report draws it dashed;
+  # docs/curriculum.md). Default: the whole goal space.
+  height: {min: 0.7, max: 1.3}
+  distance: {min: 0.25, max: 0.55}
 seed:
   # The paper seeds hand-off with 2 demonstrations; their goals lie in the middle of the space.
   height: {min: 0.9, max: 1.1}

@@ -13,3 +13,8 @@ goal:
   out_of_range: clamp     # a long walk may end anywhere: bin it at the edge
   x: {min: -5.0, max: 5.0}
   y: {min: -5.0, max: 5.0}
+target:
+  # The region a run is meant to cover (coverage counts its bins; the report draws it dashed;
+  # docs/curriculum.md). Default: the whole goal space.
+  x: {min: -5.0, max: 5.0}
+  y: {min: -5.0, max: 5.0}

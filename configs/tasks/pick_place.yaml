@@ -15,6 +15,11 @@ goal:
   out_of_range: reject
   x: {min: -3.0, max: 5.0}
   y: {min: -4.4, max: 1.6}
+target:
+  # The region a run is meant to cover (coverage counts its bins; the report draws it dashed;
+  # docs/curriculum.md). Default: the whole goal space.
+  x: {min: -3.0, max: 5.0}
+  y: {min: -4.4, max: 1.6}
 seed:
   # The seed demonstrations place the box 1-2 m away (the shared demo: 1.44 m).
   goal_distance: {min: 1.0, max: 2.0}  # m, |goal - origin|

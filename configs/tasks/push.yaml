@@ -12,6 +12,11 @@ goal:
   out_of_range: reject    # reject | clamp: what binning does with a goal outside the ranges
   x: {min: -0.5, max: 2.5}
   y: {min: -1.8, max: 1.2}
+target:
+  # The region a run is meant to cover (coverage counts its bins; the report draws it dashed;
+  # docs/curriculum.md). Default: the whole goal space.
+  x: {min: -0.5, max: 2.5}
+  y: {min: -1.8, max: 1.2}
 seed:
   # The seed demonstrations push the box 1-2 m from where it starts (the scene's box start).
   goal_distance: {min: 1.0, max: 2.0}  # m, |goal - origin|

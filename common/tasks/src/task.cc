@@ -19,6 +19,14 @@ bool SeedRange::Contains(const Eigen::VectorXd& goal) const {
   return true;
 }
 
+bool TargetRegion::Contains(const Eigen::VectorXd& goal) const {
+  if (goal.size() != min.size()) return false;
+  for (int i = 0; i < goal.size(); ++i) {
+    if (!(goal[i] >= min[i] && goal[i] <= max[i])) return false;
+  }
+  return true;
+}
+
 Task::Task(TaskSpec spec)
     : spec_(std::move(spec)), bins_(spec_.name, spec_.axes, spec_.out_of_range) {}
 

@@ -73,6 +73,23 @@ TaskSpec ReadTaskSpec(const TaskEntry& entry, const Config& config) {
     spec.seed.origin = Eigen::Vector2d(origin[0], origin[1]);
   }
 
+  // The target region: per-axis sub-ranges of the goal space (default: the whole of it).
+  const Config target = config.Section("target", /*optional=*/true);
+  for (const GoalAxis& a : spec.axes) target.Declare({a.name});
+  spec.target.min.resize(dims);
+  spec.target.max.resize(dims);
+  for (int i = 0; i < dims; ++i) {
+    const GoalAxis& a = spec.axes[i];
+    std::pair<double, double> r{a.min, a.max};
+    if (target.Has(a.name)) r = ReadInterval(target.Section(a.name), a.min, a.max);
+    if (r.first < a.min || r.second > a.max) {
+      Fail("{}: key '{}': the target range [{}, {}] leaves the goal range [{}, {}]", config.file(),
+           KeyOf(target, a.name), r.first, r.second, a.min, a.max);
+    }
+    spec.target.min[i] = r.first;
+    spec.target.max[i] = r.second;
+  }
+
   if (entry.has_box) {
     const Config box = config.Section("box", /*optional=*/true);
     BoxSpec b;

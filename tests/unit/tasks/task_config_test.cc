@@ -115,6 +115,28 @@ TEST(TaskConfig, RangesAreChecked) {
               {"contacts.pairs[0].robot", "did you mean 'left_hand'"});
 }
 
+TEST(TaskConfig, TargetRegionDefaultsToTheGoalSpace) {
+  const auto task = FromText(kGood);
+  EXPECT_EQ(task->spec().target.min, Eigen::Vector2d(-0.5, -1.8));
+  EXPECT_EQ(task->spec().target.max, Eigen::Vector2d(2.5, 1.2));
+  const auto part = FromText(std::string(kGood) + "target: {x: {min: 0.5, max: 2.0}}\n");
+  EXPECT_EQ(part->spec().target.min, Eigen::Vector2d(0.5, -1.8));
+  EXPECT_EQ(part->spec().target.max, Eigen::Vector2d(2.0, 1.2));
+  EXPECT_TRUE(part->spec().target.Contains(Eigen::Vector2d(1.0, 0.0)));
+  EXPECT_FALSE(part->spec().target.Contains(Eigen::Vector2d(0.4, 0.0)));
+  // Every shipped task names its target, inside its goal space.
+  for (const std::string& name : TaskNames()) {
+    const auto shipped = LoadTask(name);
+    EXPECT_EQ(shipped->spec().target.min.size(), shipped->dims()) << name;
+  }
+  ExpectError([] { FromText(std::string(kGood) + "target: {x: {min: -1.0, max: 2.0}}\n"); },
+              {"bad.yaml", "target.x", "leaves the goal range"});
+  ExpectError([] { FromText(std::string(kGood) + "target: {x: {min: 2.0, max: 1.0}}\n"); },
+              {"target.x", "must be less than"});
+  ExpectError([] { FromText(std::string(kGood) + "target: {z: {min: 0, max: 1}}\n"); },
+              {"unknown key 'target.z'"});
+}
+
 TEST(TaskConfig, ErrorsNameTheFile) {
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / ("dart_tasks_" + std::to_string(getpid()) + ".yaml");

@@ -33,6 +33,15 @@ struct SeedRange {
   bool Contains(const Eigen::VectorXd& goal) const;
 };
 
+// The part of the goal space a run is meant to cover (the paper's Fig. 4 draws it dashed):
+// per-axis sub-ranges of the goal ranges (configs/tasks/*.yaml `target:`, default: the whole
+// goal space). Coverage is counted over the bins whose centres lie in it.
+struct TargetRegion {
+  Eigen::VectorXd min, max;  // per axis
+
+  bool Contains(const Eigen::VectorXd& goal) const;
+};
+
 // Everything a task's YAML file holds, validated.
 struct TaskSpec {
   std::string name;
@@ -40,6 +49,7 @@ struct TaskSpec {
   std::vector<GoalAxis> axes;
   OutOfRange out_of_range = OutOfRange::kReject;
   SeedRange seed;
+  TargetRegion target;
   std::optional<BoxSpec> box;  // absent for the `none` task
   std::vector<ContactPair> contacts;
   ContactRule contact_rule;
