@@ -348,7 +348,7 @@ void RunPanel(const PanelArgs& a) {
       {"config", a.config.empty() ? "configs/seeds/default.yaml" : a.config},
       {"tracker", a.tracker},
       {"tracker_config", a.tracker_config},
-      {"tau_f", fit.options().tau_f},
+      {"tau_f", fit.options().TauF(a.task)},
       {"rows", rows},
       {"summary", summary}};
   if (!a.output.empty()) {
@@ -380,9 +380,9 @@ void RunPanel(const PanelArgs& a) {
   fmt::print(
       "{}: {} goals, {} made, {} tracked to the end, {} elite (fitness >= {}), mean fitness "
       "{:.3f}, clips {:.2f}-{:.2f} s (mean {:.2f})\n",
-      a.task, n, made, completed, elite, fit.options().tau_f, summary["mean_fitness"].get<double>(),
-      summary["duration_min_s"].get<double>(), summary["duration_max_s"].get<double>(),
-      summary["duration_mean_s"].get<double>());
+      a.task, n, made, completed, elite, fit.options().TauF(a.task),
+      summary["mean_fitness"].get<double>(), summary["duration_min_s"].get<double>(),
+      summary["duration_max_s"].get<double>(), summary["duration_mean_s"].get<double>());
 }
 
 }  // namespace

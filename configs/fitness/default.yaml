@@ -8,7 +8,14 @@ sigma:
   leg_joints: 0.04     # rad, R_leg: the 12 leg joints
   object_pose: 1.0     # R_obj: e^2 = |dp|^2 (m^2) + object_orientation_weight * angle^2 (rad^2)
 object_orientation_weight: 1.0
-tau_f: 0.5             # elite threshold: a rollout joins the archive when fitness >= tau_f (no value in the paper)
+# Elite threshold (no value in the paper): a rollout joins the archive when it did not fall and
+# fitness >= tau_f. 1e-3 sits below the paper's average elite fitness (Table I 3.2-19.8 x 1e-3,
+# Table III 1.37-4.9 x 1e-3); on our seeds, panels and walks it rejects the two pushes that left
+# the box > 0.8 m from where the reference put it and admits every other rollout that stayed up
+# (docs/archive.md, "Choosing tau_f").
+tau_f: 0.001
+# Per-task thresholds override tau_f, e.g. tau_f_tasks: {handoff: 0.2}. None is needed today.
+tau_f_tasks: {}
 time_aggregation: mean_of_kernels   # mean_of_kernels | kernel_of_mean
 key_body_frame: root                # root | world
 forward_kinematics: missing         # missing | always

@@ -262,8 +262,8 @@ FitnessResult FitnessFunction::Evaluate(const FitnessInputs& in) const {
   r.gate = reasons.empty() ? 1.0 : 0.0;
   for (const auto& s : reasons) r.gate_reason += (r.gate_reason.empty() ? "" : "; ") + s;
   r.fitness = r.gate * r.product;
-  r.tau_f = options_.tau_f;
-  r.elite = r.fitness >= r.tau_f;
+  r.tau_f = options_.TauF(in.task);
+  r.elite = r.gate > 0 && r.fitness >= r.tau_f;  // a fall or early end is never elite
   return r;
 }
 

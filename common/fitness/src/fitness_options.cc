@@ -1,7 +1,10 @@
 #include "dart/fitness/fitness_options.h"
 
+#include <algorithm>
+
 #include "dart/core/error.h"
 #include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
 
 namespace dart::fitness {
 namespace {
@@ -15,6 +18,11 @@ std::vector<std::string> FitnessOptions::KeyBodies() const {
   std::vector<std::string> names;
   for (std::string_view n : robot::TrackedBodyNames()) names.emplace_back(n);
   return names;
+}
+
+double FitnessOptions::TauF(const std::string& task) const {
+  const auto it = tau_f_tasks.find(task);
+  return it == tau_f_tasks.end() ? tau_f : it->second;
 }
 
 const char* ToString(TimeAggregation v) {
@@ -52,6 +60,17 @@ FitnessOptions FitnessOptions::FromConfig(const Config& cfg) {
   o.sigma_object_pose = sigma.GetDouble("object_pose", o.sigma_object_pose, positive);
 
   o.tau_f = cfg.GetDouble("tau_f", o.tau_f, Range::Between(0, 1));
+  const Config per_task = cfg.Section("tau_f_tasks", /*optional=*/true);
+  const std::vector<std::string> names = tasks::TaskNames();
+  for (const std::string& task : per_task.Keys()) {
+    if (std::find(names.begin(), names.end(), task) == names.end()) {
+      const std::string near = NearestName(task, names);
+      Fail("{}: key '{}tau_f_tasks.{}': not a task{}", cfg.file(),
+           cfg.prefix().empty() ? "" : cfg.prefix() + ".", task,
+           near.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", near));
+    }
+    o.tau_f_tasks[task] = per_task.GetDouble(task, Range::Between(0, 1));
+  }
   o.object_orientation_weight =
       cfg.GetDouble("object_orientation_weight", o.object_orientation_weight, Range::AtLeast(0));
   o.time_aggregation = TimeAggregationFromString(cfg.GetEnum(

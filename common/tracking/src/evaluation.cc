@@ -108,6 +108,7 @@ EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,
   inputs.fell = report.rollout.fell;
   inputs.terminated_early = !report.rollout.completed && !report.rollout.fell;
   inputs.termination_reason = report.rollout.reason;
+  inputs.task = task.name();
   report.fitness = fit.Evaluate(inputs);
 
   try {

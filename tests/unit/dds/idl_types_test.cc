@@ -66,6 +66,29 @@ TEST(IdlTypes, DartTypeNamesAndKeys) {
   EXPECT_FALSE(dart::msg::ModelUpdate::isKeyDefined());
 }
 
+// The archive's summary carries coverage with its three counts (docs/curriculum.md) through CDR.
+TEST(IdlTypes, ArchiveStatsCarriesCoverageCounts) {
+  dart::msg::ArchiveStats stats;
+  stats.task("pick_place");
+  stats.bins_total(120000);
+  stats.target_bins(120000);
+  stats.covered_bins(151);
+  stats.occupied_bins(4);
+  stats.coverage(151.0 / 120000.0);
+  stats.out_of_grid(3);
+  dart::msg::ArchiveStatsPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&stats)());
+  ASSERT_TRUE(type.serialize(&stats, &payload));
+  dart::msg::ArchiveStats back;
+  ASSERT_TRUE(type.deserialize(&payload, &back));
+  EXPECT_EQ(back.task(), "pick_place");
+  EXPECT_EQ(back.target_bins(), 120000u);
+  EXPECT_EQ(back.covered_bins(), 151u);
+  EXPECT_EQ(back.occupied_bins(), 4u);
+  EXPECT_DOUBLE_EQ(back.coverage(), 151.0 / 120000.0);
+  EXPECT_EQ(back.out_of_grid(), 3u);
+}
+
 // Reference CRC written independently of the library: bit by bit over a byte buffer, each
 // byte most significant bit first (CRC-32/MPEG-2).
 uint32_t ReferenceCrc(const std::vector<uint8_t>& bytes) {

@@ -44,6 +44,9 @@ TEST(FitnessOptionsTest, DefaultFileHoldsThePapersValues) {
   EXPECT_EQ(d.sigma_key_body_pos, o.sigma_key_body_pos);
   EXPECT_EQ(d.sigma_leg_joints, o.sigma_leg_joints);
   EXPECT_EQ(d.contact_mode, o.contact_mode);
+  EXPECT_EQ(d.tau_f, o.tau_f);
+  EXPECT_EQ(o.tau_f, 0.001);  // docs/archive.md, "Choosing tau_f"
+  EXPECT_TRUE(o.tau_f_tasks.empty());
 }
 
 TEST(FitnessOptionsTest, ReadsEveryKey) {
@@ -72,6 +75,27 @@ contact: {mode: per_contact, threshold: 0.25}
   EXPECT_EQ(o.KeyBodies(), (std::vector<std::string>{"pelvis", "torso_link"}));
   EXPECT_EQ(o.contact_mode, ContactMode::kPerContact);
   EXPECT_EQ(o.contact_threshold, 0.25);
+}
+
+TEST(FitnessOptionsTest, TauFPerTask) {
+  const Config cfg =
+      Config::Parse("tau_f: 0.002\ntau_f_tasks: {kick: 0.2, handoff: 0.3}\n", "<test>");
+  const FitnessOptions o = FitnessOptions::FromConfig(cfg);
+  cfg.CheckNoUnknownKeys();
+  EXPECT_EQ(o.TauF("kick"), 0.2);
+  EXPECT_EQ(o.TauF("handoff"), 0.3);
+  EXPECT_EQ(o.TauF("push"), 0.002);
+  EXPECT_EQ(o.TauF(""), 0.002);
+  ExpectError([] { FitnessOptions::FromConfig(Config::Parse("tau_f_tasks: {kik: 0.2}\n", "f")); },
+              {"f", "tau_f_tasks.kik", "not a task", "did you mean 'kick'"});
+  ExpectError([] { FitnessOptions::FromConfig(Config::Parse("tau_f_tasks: {kick: 1.5}\n", "f")); },
+              {"tau_f_tasks.kick"});
+  // The shipped file: every task's threshold clears 0 and stays below 1.
+  const FitnessOptions shipped = FitnessOptions::Load(DefaultYaml());
+  for (const char* task : {"push", "kick", "handoff", "pick_place", "none"}) {
+    EXPECT_GT(shipped.TauF(task), 0.0) << task;
+    EXPECT_LT(shipped.TauF(task), 1.0) << task;
+  }
 }
 
 TEST(FitnessOptionsTest, WorksAsASectionOfALargerFile) {

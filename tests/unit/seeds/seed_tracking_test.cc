@@ -96,13 +96,15 @@ TEST(SeedTracking, PickPlaceIsCarriedWorseWithTheHandsAnchoredOnTheActualBox) {
       << on_box.errors.box_mean << " vs " << on_reference.errors.box_mean;
 }
 
-// Kick: the robot stays up and its foot meets the box; the first seed clears tau_f = 0.5.
+// Kick: the robot stays up and its foot meets the box; the first seed clears tau_f (0.001) and
+// the 0.5 of the earlier default (0.598, docs/seeds.md).
 TEST(SeedTracking, KickSeedStaysUpAndClearsTheThreshold) {
   const tracking::EvalReport r = Track("kick", 0);
   EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
   EXPECT_DOUBLE_EQ(r.fitness.contact.value, 1.0);
-  EXPECT_DOUBLE_EQ(r.fitness.tau_f, 0.5);
+  EXPECT_DOUBLE_EQ(r.fitness.tau_f, 0.001);
   EXPECT_TRUE(r.fitness.elite) << r.fitness.fitness;
+  EXPECT_GT(r.fitness.fitness, 0.5);
 }
 
 }  // namespace

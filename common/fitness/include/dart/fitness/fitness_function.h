@@ -40,6 +40,7 @@ struct FitnessInputs {
   bool fell = false;               // the rollout ended in a fall
   bool terminated_early = false;   // the tracker stopped before the reference ended
   std::string termination_reason;  // e.g. "anchor_z_error"; reported in gate_reason
+  std::string task;                // the task's name: its threshold FitnessOptions::TauF(task)
 };
 
 class FitnessFunction {

@@ -3,6 +3,7 @@
 // (configs/fitness/default.yaml; docs/fitness.md lists every key).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,12 @@ struct FitnessOptions {
   double sigma_leg_joints = 0.04;    // rad
   double sigma_object_pose = 1.0;    // 6-DoF pose error units, see object_orientation_weight
 
-  // Fitness threshold of the elite archive (paper: tau_f; the paper gives no value).
-  double tau_f = 0.5;
+  // Fitness threshold of the elite archive (paper: tau_f; the paper gives no value), and
+  // per-task overrides (YAML `tau_f_tasks: {push: ...}`): docs/archive.md shows what each admits.
+  double tau_f = 0.001;
+  std::map<std::string, double> tau_f_tasks;
+  // The threshold of a task: its override, else tau_f.
+  double TauF(const std::string& task) const;
 
   // Object pose error e^2 = |dp|^2 + object_orientation_weight * angle^2 (m^2 per rad^2).
   double object_orientation_weight = 1.0;

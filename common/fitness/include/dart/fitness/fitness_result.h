@@ -45,8 +45,8 @@ struct FitnessResult {
   double product = 0.0;     // R_pos R_vel R_contact R_root,pos R_root,ori R_leg R_obj (ungated)
   double gate = 0.0;        // 1 = passed, 0 = fall or early termination
   std::string gate_reason;  // "" when the gate passed, else "fall: ..." / "early_termination: ..."
-  // The archive's threshold (paper: tau_f) and whether this rollout clears it: fitness >= tau_f
-  // (the gate is 0 after a fall, so a fall never does).
+  // The archive's threshold (paper: tau_f; the task's, FitnessOptions::TauF) and whether this
+  // rollout clears it: gate passed and fitness >= tau_f.
   double tau_f = 0.5;
   bool elite = false;
 
