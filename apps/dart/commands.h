@@ -20,5 +20,7 @@ void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
 void AddFilterCommand(CLI::App& app);       // dart filter
 void AddSeedsCommands(CLI::App& app);       // dart seeds make|check|panel
 void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart generate
+void AddArchiveCommands(CLI::App& app);     // dart archive show|export|add
+void AddReportCommand(CLI::App& app);       // dart report
 
 }  // namespace dart::cli

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   dart::cli::AddFilterCommand(app);
   dart::cli::AddSeedsCommands(app);
   dart::cli::AddGeneratorCommands(app);
+  dart::cli::AddArchiveCommands(app);
+  dart::cli::AddReportCommand(app);
   dart::cli::AddRenderCommand(app);
   dart::cli::AddTaskCommands(app);
   dart::cli::AddMonitorCommand(app);
