@@ -3,8 +3,11 @@ add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE dart::sim benchmark::benchmark dart_warnings)
 target_compile_definitions(sim_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}")
 
+# bench_references.h: the references (the shared demo, a LAFAN1 walk window, a default seed of each
+# task) and the bare-physics yardstick of the rollout benchmarks.
 add_executable(rollout_bench rollout_bench.cc)
-target_link_libraries(rollout_bench PRIVATE dart::tracking dart::filter benchmark::benchmark dart_warnings)
+target_link_libraries(rollout_bench PRIVATE dart::tracking dart::filter dart::seeds dart::motion
+                                            dart::tasks benchmark::benchmark dart_warnings)
 
 add_executable(feasibility_bench feasibility_bench.cc)
 target_link_libraries(feasibility_bench PRIVATE dart::feasibility benchmark::benchmark dart_warnings)

@@ -4,11 +4,12 @@
 // (Generator::SampleWindows; windows/s; 2 passes x 10 steps x the forward FLOPs per window), in
 // runs of the default sample.max_batch (8) windows and, for comparison, in one run (max_batch =
 // batch).
-// `of_matmul` is the achieved model FLOP rate (wall clock) over the 512 x 512 matmul rate
-// measured at start-up: the share of the machine's dense-matmul speed the generator reaches.
+// `of_matmul` is the achieved model FLOP rate over the 512 x 512 matmul rate measured right before
+// and right after the same benchmark (their mean, `matmul_GFLOP/s`), both on the wall clock (the
+// work runs on every core): the share of the machine's dense-matmul speed the generator reaches.
 // Model: the default windows (h 10, H 40) with a small network (width 64, 2 + 2 layers), on the
 // shared demo. Skips when the demo is not there. `peak_rss_MB`: the process's peak resident
-// memory after each benchmark (training runs first).
+// memory after each benchmark (training runs first). 5 repetitions; read the medians.
 //
 //   build/release/benchmarks/generator_bench
 #include <benchmark/benchmark.h>
@@ -19,6 +20,7 @@
 #include <memory>
 #include <optional>
 
+#include "bench_clock.h"
 #include "dart/core/paths.h"
 #include "dart/generator/generator.h"
 #include "dart/motion/clip_io.h"
@@ -40,10 +42,7 @@ double PeakRssMb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-double MatmulGflops() {
-  static const double rate = gen::MeasureMatmulGflops(512, 1.0);
-  return rate;
-}
+double MatmulGflops() { return gen::MeasureMatmulGflops(512, 0.5); }
 
 gen::GeneratorOptions BenchOptions() {
   gen::GeneratorOptions o;
@@ -73,21 +72,18 @@ std::optional<BenchInputs> LoadInputs(benchmark::State& state) {
                      dart::motion::FrameFeatures::FromJointTable(robot.joints())};
 }
 
-void BM_MatmulGflops(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(MatmulGflops());
-  state.counters["GFLOP/s"] = MatmulGflops();
-}
-BENCHMARK(BM_MatmulGflops)->Iterations(1)->Unit(benchmark::kMillisecond);
-
 void BM_TrainTokens(benchmark::State& state) {
   const std::optional<BenchInputs> in = LoadInputs(state);
-  if (!in) return;
+  if (!in) {
+    return;
+  }
   const dart::motion::Clip& clip = in->clip;
   const dart::tasks::Task* task = in->task.get();
   const gen::GeneratorOptions o = BenchOptions();
   const double o_rows = o.history + o.horizon;
   gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);  // warm-up (and the statistics)
+  const double matmul_before = MatmulGflops();
   int64_t tokens = 0;
   double seconds = 0.0;
   for (auto _ : state) {
@@ -97,22 +93,28 @@ void BM_TrainTokens(benchmark::State& state) {
   }
   const double windows = static_cast<double>(tokens) / (o_rows * 7.0);  // 7 groups per frame
   const double model_gflops = 3.0 * g.ForwardFlopsPerWindow() * windows / seconds / 1e9;
+  const double matmul = 0.5 * (matmul_before + MatmulGflops());
   state.counters["tokens/s"] = tokens / seconds;
   state.counters["model_GFLOP/s"] = model_gflops;
-  state.counters["of_matmul"] = model_gflops / MatmulGflops();
+  state.counters["matmul_GFLOP/s"] = matmul;
+  state.counters["of_matmul"] = model_gflops / matmul;
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
 BENCHMARK(BM_TrainTokens)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_SampleDdim10(benchmark::State& state) {
   const std::optional<BenchInputs> in = LoadInputs(state);
-  if (!in) return;
+  if (!in) {
+    return;
+  }
   const dart::motion::Clip& clip = in->clip;
   const dart::tasks::Task* task = in->task.get();
   gen::GeneratorOptions o = BenchOptions();
   o.train.steps = 1;
   // state.range(1): windows per denoiser call (sample.max_batch); 0 = the default.
-  if (state.range(1) > 0) o.sample.max_batch = static_cast<int>(state.range(1));
+  if (state.range(1) > 0) {
+    o.sample.max_batch = static_cast<int>(state.range(1));
+  }
   gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);
   const auto windows = dart::motion::SegmentClip(clip, g.codec(), o.TrainWindows());
@@ -127,9 +129,12 @@ void BM_SampleDdim10(benchmark::State& state) {
   std::vector<uint64_t> seeds(batch);
   uint64_t seed = 0;
   int64_t count = 0;
+  const double matmul_before = MatmulGflops();
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
-    for (uint64_t& s : seeds) s = ++seed;
+    for (uint64_t& s : seeds) {
+      s = ++seed;
+    }
     benchmark::DoNotOptimize(g.SampleWindows(hists, conds, seeds));
     count += static_cast<int64_t>(batch);
   }
@@ -137,9 +142,11 @@ void BM_SampleDdim10(benchmark::State& state) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double per_window = 2.0 * o.diffusion.ddim_steps * g.ForwardFlopsPerWindow();
   const double model_gflops = per_window * static_cast<double>(count) / seconds / 1e9;
+  const double matmul = 0.5 * (matmul_before + MatmulGflops());
   state.counters["windows/s"] = static_cast<double>(count) / seconds;
   state.counters["model_GFLOP/s"] = model_gflops;
-  state.counters["of_matmul"] = model_gflops / MatmulGflops();
+  state.counters["matmul_GFLOP/s"] = matmul;
+  state.counters["of_matmul"] = model_gflops / matmul;
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
 BENCHMARK(BM_SampleDdim10)
@@ -156,4 +163,4 @@ BENCHMARK(BM_SampleDdim10)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return dart::bench::RunBenchmarks(argc, argv); }

@@ -1,124 +1,147 @@
-// The rollout engine's overhead: RunRollout with the playback tracker against a bare loop of
-// mj_step with the same PD law written by hand, on the same scene and the same standing
-// reference (1 s at 50 fps, kp x10 so that both stand and see the same contacts). The rollout
-// adds the tracker, the recording of every frame, contact queries and fall checks.
-// items_per_second = physics steps per second; the ratio of the two is the engine's efficiency
-// (issue target >= 0.9). BM_RolloutWbc runs the whole-body controller (tracker "wbc", the real
-// gains) on the same reference: its ratio to the bare loop is the controller's cost (issue
-// target: at most 5x slower). The /threads:2 variants run one independent rollout per thread
-// on the two cores (items = physics steps of all threads per wall second). Measure in one run:
+// What a rollout costs over the bare physics of the same motion, per reference and tracker, in
+// one process and on one clock (bench_references.h has the references and the yardstick).
 //
-//   build/release/benchmarks/rollout_bench --benchmark_min_time=2
+// BM_Track/<reference>/<tracker>: each iteration replays the bare physics of the rollout (the
+// tracker's recorded commands, PD by hand + mj_step, from the same start state), then runs the
+// rollout itself (tracking::RunRollout: Reset, the tracker, recording every frame, contact
+// queries, fall checks); both are timed on the thread's CPU clock (and the wall clock, for
+// comparison) in the same iteration, so load that comes and goes hits both sides alike.
+// Trackers:
+//   playback  PD to the reference (the joint table's gains; x10 kp on `standing`, so that it
+//             stands through the second): the rollout engine's own overhead (target >= 0.9 in
+//             steps/s, i.e. ratio <= 1.11)
+//   wbc       the whole-body controller alone (filter: false) on the reference the evaluator's
+//             wbc tracks, i.e. after the dynamics filter (filtered once, outside the timing):
+//             the controller's cost (goal <= 2x bare physics)
+//   wbc_eval  the tracker as `dart eval --tracker wbc` runs it (the defaults: the dynamics filter
+//             in every Reset, then the controller)
+// Counters (per simulated second of the rollout): bare_ms and track_ms (CPU ms), ratio =
+// track_ms / bare_ms, ratio_wall (the same on the wall clock), sim_s (simulated seconds per
+// rollout: a rollout that falls stops early), to_end (1: tracked to the end) and drift_mm (how
+// far the replay's pelvis ends from the rollout's: ~0 when the yardstick simulated the same
+// motion). Every benchmark runs 5 repetitions and reports mean, median, stddev and cv; read the
+// medians.
+//
+// BM_WorkerMemory/<tracker>/<reference>: allocated and resident memory held per rollout worker
+// (scene + tracker after its Reset + one finished rollout), 8 held at once.
+// BM_FilterDemo: the dynamics filter on the shared demo (items = frames).
+//
+//   build/release/benchmarks/rollout_bench
+//   build/release/benchmarks/rollout_bench --benchmark_filter='BM_Track/walk'
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <malloc.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <string>
 #include <vector>
 
-#include "dart/core/paths.h"
+#include "bench_references.h"
+#include "dart/core/config.h"
 #include "dart/filter/dynamics_filter.h"
-#include "dart/motion/clip_io.h"
-#include "dart/robot/robot_model.h"
-#include "dart/sim/scene.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/rollout.h"
 #include "dart/tracking/wbc_tracker.h"
 
 namespace {
 
-constexpr int kFrames = 51;  // 1 s at 50 fps
-constexpr double kKpScale = 10.0;
+using dart::bench::Reference;
 
-dart::motion::Clip StandingReference() {
-  const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
-  const Eigen::VectorXd qpos = robot.DefaultQpos();
-  dart::motion::Clip clip;
-  clip.fps = 50;
-  clip.root_pos.resize(kFrames, 3);
-  clip.root_quat.resize(kFrames, 4);
-  clip.joint_pos.resize(kFrames, 29);
-  clip.object_pos.resize(kFrames, 3);
-  clip.object_quat.resize(kFrames, 4);
-  for (int t = 0; t < kFrames; ++t) {
-    clip.root_pos.row(t) = qpos.segment<3>(0).transpose();
-    clip.root_quat.row(t) = qpos.segment<4>(3).transpose();
-    clip.joint_pos.row(t) = qpos.segment<29>(7).transpose();
-    clip.object_pos.row(t) << 0.6, 0.0, 0.15;
-    clip.object_quat.row(t) << 1, 0, 0, 0;
-  }
-  return clip;
-}
-
-void BM_BareMjStepWithPd(benchmark::State& state) {
-  const dart::motion::Clip reference = StandingReference();
-  dart::sim::Scene scene;
-  const mjModel* m = scene.model();
-  mjData* d = scene.mutable_data();
-  const auto& joints = scene.joints();
-  const int decimation = scene.options().decimation;
-  int64_t steps = 0;
-  for (auto _ : state) {
-    scene.SetState(reference, 0);
-    for (int frame = 1; frame < kFrames; ++frame) {
-      for (int k = 0; k < decimation; ++k) {
-        for (const auto& j : joints) {
-          const double tau =
-              kKpScale * j.kp * (reference.joint_pos(frame, j.index) - d->qpos[j.qpos_adr]) -
-              j.kd * d->qvel[j.dof_adr];
-          d->ctrl[j.actuator_id] = std::clamp(tau, -j.effort, j.effort);
-        }
-        mj_step(m, d);
-        ++steps;
-      }
+// The tracker of a variant for a reference.
+std::unique_ptr<dart::tracking::Tracker> MakeVariant(const std::string& variant,
+                                                     const Reference& ref) {
+  if (variant == "playback") {
+    dart::tracking::PlaybackOptions o;
+    if (ref.name == "standing") {
+      o.kp_scale = 10.0;
     }
+    return std::make_unique<dart::tracking::PlaybackTracker>(o);
   }
-  state.SetItemsProcessed(steps);
+  if (variant == "wbc") {
+    return std::make_unique<dart::tracking::WbcTracker>(
+        dart::tracking::WbcTrackerOptions::FromConfig(
+            dart::Config::Parse("filter: false\n", "<bench>")));
+  }
+  return dart::tracking::MakeTracker("wbc");  // wbc_eval: the evaluator's defaults
 }
-BENCHMARK(BM_BareMjStepWithPd)
-    ->Unit(benchmark::kMillisecond)
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime();
 
-void BM_RolloutPlayback(benchmark::State& state) {
-  const dart::motion::Clip reference = StandingReference();
-  dart::sim::Scene scene;
-  dart::tracking::PlaybackOptions options;
-  options.kp_scale = kKpScale;
-  dart::tracking::PlaybackTracker tracker(options);
-  int64_t steps = 0;
-  for (auto _ : state) {
-    const auto result = dart::tracking::RunRollout(scene, tracker, reference);
-    if (!result.completed) state.SkipWithError(result.reason.c_str());
-    steps += static_cast<int64_t>(result.frames - 1) * scene.options().decimation;
+// The reference the evaluator's wbc tracks (its dynamics filter's output), made once.
+const dart::motion::Clip& FilteredClip(const Reference& ref) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<dart::motion::Clip>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[ref.name];
+  if (!slot) {
+    dart::sim::Scene scene(ref.scene);
+    scene.SetState(ref.clip, 0);
+    dart::tracking::WbcTracker tracker;
+    tracker.Reset(ref.clip, 0, scene);
+    slot = std::make_unique<dart::motion::Clip>(tracker.tracked_reference());
   }
-  state.SetItemsProcessed(steps);
+  return *slot;
 }
-BENCHMARK(BM_RolloutPlayback)->Unit(benchmark::kMillisecond);
 
-void BM_RolloutWbc(benchmark::State& state) {
-  const dart::motion::Clip reference = StandingReference();
-  dart::sim::Scene scene;
-  // The controller alone: the dynamics filter runs once per reference in Reset and is measured
-  // by BM_FilterDemo.
-  dart::tracking::WbcTracker tracker(dart::tracking::WbcTrackerOptions::FromConfig(
-      dart::Config::Parse("filter: false\n", "<bench>")));
-  int64_t steps = 0;
-  for (auto _ : state) {
-    const auto result = dart::tracking::RunRollout(scene, tracker, reference);
-    if (!result.completed) state.SkipWithError(result.reason.c_str());
-    steps += static_cast<int64_t>(result.frames - 1) * scene.options().decimation;
+void BM_Track(benchmark::State& state, const std::string& ref_name, const std::string& variant) {
+  const Reference* ref = nullptr;
+  try {
+    ref = &dart::bench::GetReference(ref_name);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
   }
-  state.SetItemsProcessed(steps);
+  const dart::motion::Clip& clip = variant == "wbc" ? FilteredClip(*ref) : ref->clip;
+  dart::sim::Scene scene(ref->scene);
+  const std::unique_ptr<dart::tracking::Tracker> tracker = MakeVariant(variant, *ref);
+
+  // One recorded rollout (also the warm-up): the commands the bare replay sends.
+  dart::bench::RecordingTracker recorder(*tracker);
+  const dart::tracking::RolloutResult recorded = dart::tracking::RunRollout(scene, recorder, clip);
+  const double sim_s = recorded.tracked_duration;
+  if (recorded.frames < 2) {
+    state.SkipWithError(
+        fmt::format("the rollout ended at its first step: {}", recorded.reason).c_str());
+    return;
+  }
+
+  double bare_cpu = 0, bare_wall = 0, track_cpu = 0, track_wall = 0, drift = 0;
+  DART_CALLGRIND_START();
+  for (auto _ : state) {
+    const double c0 = dart::bench::ThreadSeconds(), w0 = dart::bench::WallSeconds();
+    dart::bench::BareReplay(scene, recorder.start(), recorder.start_frame(), recorder.commands());
+    const double c1 = dart::bench::ThreadSeconds(), w1 = dart::bench::WallSeconds();
+    const int pelvis = scene.ids().root_qpos;
+    const Eigen::Vector3d replay_end(scene.data()->qpos[pelvis], scene.data()->qpos[pelvis + 1],
+                                     scene.data()->qpos[pelvis + 2]);
+    const dart::tracking::RolloutResult r = dart::tracking::RunRollout(scene, *tracker, clip);
+    const double c2 = dart::bench::ThreadSeconds(), w2 = dart::bench::WallSeconds();
+    if (r.frames != recorded.frames) {
+      state.SkipWithError("the rollout is not deterministic (frame counts differ)");
+      break;
+    }
+    drift = std::max(drift, (replay_end - r.rollout.root_pos.row(r.frames - 1).transpose()).norm());
+    bare_cpu += c1 - c0;
+    bare_wall += w1 - w0;
+    track_cpu += c2 - c1;
+    track_wall += w2 - w1;
+  }
+  DART_CALLGRIND_STOP();
+  const double n = static_cast<double>(state.iterations());
+  state.counters["sim_s"] = sim_s;
+  state.counters["to_end"] = recorded.completed ? 1.0 : 0.0;
+  state.counters["bare_ms"] = 1e3 * bare_cpu / n / sim_s;
+  state.counters["track_ms"] = 1e3 * track_cpu / n / sim_s;
+  state.counters["ratio"] = track_cpu / bare_cpu;
+  state.counters["ratio_wall"] = track_wall / bare_wall;
+  state.counters["drift_mm"] = 1e3 * drift;
 }
-BENCHMARK(BM_RolloutWbc)->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
 
 // The dynamics filter on the shared demo (325 frames, 6.5 s): items = reference frames.
 void BM_FilterDemo(benchmark::State& state) {
-  const dart::motion::Clip demo =
-      dart::motion::ReadClip(dart::SharedDir() / "data/demos/omomo_sub3_largebox_003_g1.npz");
+  const dart::motion::Clip& demo = dart::bench::GetReference("demo").clip;
   const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
   const dart::filter::FilterOptions options = dart::filter::FilterOptions::FromConfig(
       dart::Config::Load(dart::ConfigPath("filter/default.yaml").string()));
@@ -131,7 +154,6 @@ void BM_FilterDemo(benchmark::State& state) {
   }
   state.SetItemsProcessed(frames);
 }
-BENCHMARK(BM_FilterDemo)->Unit(benchmark::kMillisecond);
 
 // Resident memory of this process (bytes), from /proc/self/statm.
 double ResidentBytes() {
@@ -141,30 +163,81 @@ double ResidentBytes() {
   return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
-// Memory per rollout worker: what one more scene + tracker + a finished rollout (its recorded
-// clip) adds to the resident set, averaged over 8 workers held at once.
-void BM_WorkerMemory(benchmark::State& state) {
-  const dart::motion::Clip reference = StandingReference();
-  constexpr int kWorkers = 8;
-  double per_worker = 0;
-  for (auto _ : state) {
-    const double before = ResidentBytes();
-    std::vector<std::unique_ptr<dart::sim::Scene>> scenes;
-    std::vector<dart::tracking::RolloutResult> results;
-    for (int i = 0; i < kWorkers; ++i) {
-      scenes.push_back(std::make_unique<dart::sim::Scene>());
-      dart::tracking::PlaybackOptions options;
-      options.kp_scale = kKpScale;
-      dart::tracking::PlaybackTracker tracker(options);
-      results.push_back(dart::tracking::RunRollout(*scenes.back(), tracker, reference));
-    }
-    per_worker = (ResidentBytes() - before) / kWorkers;
-    benchmark::DoNotOptimize(results.data());
-  }
-  state.counters["rss_bytes_per_worker"] = per_worker;
+// Bytes in live allocations (every malloc arena plus mmapped chunks), touched or not.
+double HeapBytes() {
+  const struct mallinfo2 mi = mallinfo2();
+  return static_cast<double>(mi.uordblks) + static_cast<double>(mi.hblkhd);
 }
-BENCHMARK(BM_WorkerMemory)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+struct Worker {
+  std::unique_ptr<dart::sim::Scene> scene;
+  std::unique_ptr<dart::tracking::Tracker> tracker;
+  dart::tracking::RolloutResult result;
+};
+
+// Memory per rollout worker: what one more scene + tracker (after its Reset, with what it keeps
+// for the reference: the filtered clip, the per-frame references, the step log) + a finished
+// rollout (its recorded clip) adds, averaged over 8 workers held at once. `alloc_MB`: bytes in
+// live allocations (malloc's count; it includes the parts of MuJoCo's mjData arenas never
+// touched), `scene_alloc_MB` the scenes' share (created first); `rss_MB`: the resident set's
+// growth, measured after malloc_trim (pages actually in use).
+void BM_WorkerMemory(benchmark::State& state, const std::string& ref_name,
+                     const std::string& variant) {
+  const Reference& ref = dart::bench::GetReference(ref_name);
+  constexpr int kWorkers = 8;
+  auto make = [&](Worker& w) {
+    w.tracker = MakeVariant(variant, ref);
+    w.result = dart::tracking::RunRollout(*w.scene, *w.tracker, ref.clip);
+  };
+  {
+    // Warm-up: one worker made and dropped, so one-time statics (the robot model, the filter's
+    // options, MuJoCo's plugin tables) are not counted as per-worker memory.
+    Worker w;
+    w.scene = std::make_unique<dart::sim::Scene>(ref.scene);
+    make(w);
+  }
+  double heap = 0, scene_heap = 0, rss = 0;
+  for (auto _ : state) {
+    malloc_trim(0);  // free pages go back first: RSS then counts pages in use
+    const double heap0 = HeapBytes(), rss0 = ResidentBytes();
+    std::vector<Worker> workers(kWorkers);
+    for (Worker& w : workers) {
+      w.scene = std::make_unique<dart::sim::Scene>(ref.scene);
+    }
+    const double heap1 = HeapBytes();
+    for (Worker& w : workers) {
+      make(w);
+    }
+    benchmark::DoNotOptimize(workers.data());
+    heap = (HeapBytes() - heap0) / kWorkers;
+    scene_heap = (heap1 - heap0) / kWorkers;
+    malloc_trim(0);  // the filter's and the rollout's temporaries are freed by now
+    rss = (ResidentBytes() - rss0) / kWorkers;
+  }
+  state.counters["alloc_MB"] = heap / 1e6;
+  state.counters["scene_alloc_MB"] = scene_heap / 1e6;
+  state.counters["rss_MB"] = rss / 1e6;
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (const std::string& ref : dart::bench::ReferenceNames()) {
+    for (const char* variant : {"playback", "wbc", "wbc_eval"}) {
+      benchmark::RegisterBenchmark(fmt::format("BM_Track/{}/{}", ref, variant).c_str(), BM_Track,
+                                   ref, std::string(variant))
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  for (const auto& [ref, variant] : std::vector<std::pair<std::string, std::string>>{
+           {"standing", "playback"}, {"standing", "wbc_eval"}, {"demo", "wbc_eval"}}) {
+    benchmark::RegisterBenchmark(fmt::format("BM_WorkerMemory/{}/{}", variant, ref).c_str(),
+                                 BM_WorkerMemory, ref, variant)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->Repetitions(1);
+  }
+  benchmark::RegisterBenchmark("BM_FilterDemo", BM_FilterDemo)->Unit(benchmark::kMillisecond);
+
+  return dart::bench::RunBenchmarks(argc, argv);
+}
