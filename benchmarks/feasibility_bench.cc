@@ -2,8 +2,9 @@
 // mj_inverse rate on the same frames as the yardstick: the score runs one inverse-dynamics call
 // per frame plus the contact-wrench NNLS, so score rate / mj_inverse rate says what the rest
 // costs. Skips when the shared demo is not there. BM_FeasibilityOverInverse runs both in each
-// iteration on the thread's CPU clock and prints `ratio` = score frames/s over mj_inverse
-// calls/s. 5 repetitions; read the medians.
+// iteration on the thread's CPU clock and prints `ratio` = the score's time over the time of
+// one mj_inverse per frame (what a frame's score costs, in mj_inverse calls). 5 repetitions;
+// read the medians.
 //
 //   build/release/benchmarks/feasibility_bench
 #include <benchmark/benchmark.h>
@@ -113,7 +114,7 @@ void BM_FeasibilityOverInverse(benchmark::State& state) {
   const double frames = static_cast<double>(state.iterations()) * clip.frames();
   state.counters["score_frames/s"] = frames / score_s;
   state.counters["inverse_calls/s"] = frames / inverse_s;
-  state.counters["ratio"] = inverse_s / score_s;
+  state.counters["ratio"] = score_s / inverse_s;  // a frame's score in mj_inverse calls
 }
 BENCHMARK(BM_FeasibilityOverInverse)->Unit(benchmark::kMillisecond);
 
