@@ -801,16 +801,28 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
   }
   report.com_height = options.preview.com_height > 0 ? options.preview.com_height : mean_height;
 
+  // Passes are planned and compared by their ZMPs alone (each frame's ZMP, the frames outside
+  // the support and the mean distance outside), which come from the required wrench and the
+  // stance soles, not from the contact-wrench NNLS. So every pass is scored with the coarsest
+  // friction pyramid (3 edges instead of 8: the NNLS is most of a score's cost; such a score
+  // costs about a sixth of a full one on the demo) and the kept pass once more in full at the
+  // end; the output is the same as with full scores throughout. A lone pass (no ZMP
+  // correction) is scored in full at once.
+  feasibility::FeasibilityOptions zmp_scoring = scoring;
+  zmp_scoring.pyramid.edges = 3;
+  const bool more_passes = options.correct_zmp && options.preview.iterations > 0;
   struct Pass {
     kinematics::ClipIkResult ik;
     feasibility::FeasibilityReport score;
     Failures failed;
+    bool full_score = false;  // scored with `scoring` (else with `zmp_scoring`)
   };
   auto run_pass = [&](const balance::Trajectory2& targets, const balance::Trajectory2& offsets,
-                      double com_shift) {
-    Pass pass{solve(targets, offsets), {}, {}};
+                      double com_shift, bool full_score) {
+    Pass pass{solve(targets, offsets), {}, {}, full_score};
     pass.failed = failures(pass.ik);
-    pass.score = feasibility::ScoreClip(pass.ik.clip, robot, scoring, source);
+    pass.score =
+        feasibility::ScoreClip(pass.ik.clip, robot, full_score ? scoring : zmp_scoring, source);
     PassStats stats;
     stats.zmp_outside_frames = pass.score.summary.zmp_outside_frames;
     stats.zmp_outside_single_support_frames = pass.score.summary.zmp_outside_single_support_frames;
@@ -833,7 +845,7 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
 
   // Pass 0: feet and hands only, the CoM xy kept where the reference has it.
   balance::Trajectory2 root_offset = balance::Trajectory2::Zero(frames, 2);
-  Pass current = run_pass(com_target, root_offset, 0.0);
+  Pass current = run_pass(com_target, root_offset, 0.0, !more_passes);
   Pass best = current;
   int best_index = 0;
   if (options.correct_zmp) {
@@ -879,7 +891,7 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
         root_offset.row(t) += dc.transpose();
         shift = std::max(shift, dc.norm());
       }
-      current = run_pass(com_target, root_offset, shift);
+      current = run_pass(com_target, root_offset, shift, false);
       report.iterations_run = it;
       if (better(current, best)) {
         best = current;
@@ -888,6 +900,9 @@ FilterResult FilterReference(const motion::Clip& reference, const robot::RobotMo
     }
   }
   report.best_iteration = best_index;
+  if (!best.full_score) {
+    best.score = feasibility::ScoreClip(best.ik.clip, robot, scoring, source);
+  }
   report.after = best.score.summary;
   report.ik_failed_frames = best.failed.frames;
   report.ik_max_residual = best.failed.max_residual;
