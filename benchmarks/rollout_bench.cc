@@ -85,12 +85,19 @@ const dart::motion::Clip& FilteredClip(const Reference& ref) {
   return *slot;
 }
 
-void BM_Track(benchmark::State& state, const std::string& ref_name, const std::string& variant) {
-  const Reference* ref = nullptr;
+// The named reference, or nullptr with the benchmark skipped (e.g. the shared data missing).
+const Reference* ReferenceOrSkip(benchmark::State& state, const std::string& name) {
   try {
-    ref = &dart::bench::GetReference(ref_name);
+    return &dart::bench::GetReference(name);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
+void BM_Track(benchmark::State& state, const std::string& ref_name, const std::string& variant) {
+  const Reference* ref = ReferenceOrSkip(state, ref_name);
+  if (ref == nullptr) {
     return;
   }
   const dart::motion::Clip& clip = variant == "wbc" ? FilteredClip(*ref) : ref->clip;
@@ -141,7 +148,11 @@ void BM_Track(benchmark::State& state, const std::string& ref_name, const std::s
 
 // The dynamics filter on the shared demo (325 frames, 6.5 s): items = reference frames.
 void BM_FilterDemo(benchmark::State& state) {
-  const dart::motion::Clip& demo = dart::bench::GetReference("demo").clip;
+  const Reference* ref = ReferenceOrSkip(state, "demo");
+  if (ref == nullptr) {
+    return;
+  }
+  const dart::motion::Clip& demo = ref->clip;
   const dart::robot::RobotModel robot = dart::robot::RobotModel::Load();
   const dart::filter::FilterOptions options = dart::filter::FilterOptions::FromConfig(
       dart::Config::Load(dart::ConfigPath("filter/default.yaml").string()));
@@ -183,7 +194,11 @@ struct Worker {
 // growth, measured after malloc_trim (pages actually in use).
 void BM_WorkerMemory(benchmark::State& state, const std::string& ref_name,
                      const std::string& variant) {
-  const Reference& ref = dart::bench::GetReference(ref_name);
+  const Reference* found = ReferenceOrSkip(state, ref_name);
+  if (found == nullptr) {
+    return;
+  }
+  const Reference& ref = *found;
   constexpr int kWorkers = 8;
   auto make = [&](Worker& w) {
     w.tracker = MakeVariant(variant, ref);
