@@ -24,12 +24,15 @@ function(dart_idl_library name)
   endforeach()
   set(log ${out_dir}/fastddsgen.log)
   # fastddsgen exits 0 on some errors, so its log is printed when a file is missing afterwards.
+  # Its preprocessed IDL goes to a temporary folder of this build (-t): in the default one (/tmp,
+  # same file names) two builds on one machine read each other's files.
+  set(tmp_dir ${out_dir}/.fastddsgen_tmp)
   add_custom_command(
     OUTPUT ${sources} ${headers}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-    COMMAND sh -c [=[gen=$0 pp=$1 out=$2 inc=$3; shift 3; "$gen" -replace -cs -ppPath "$pp" -d "$out" -I "$inc" "$@" > "$out/fastddsgen.log" 2>&1 || fail=1; for idl in "$@"; do test -f "$out/$(basename "$idl" .idl)PubSubTypes.cxx" || fail=1; done; if [ -n "$fail" ]; then cat "$out/fastddsgen.log"; exit 1; fi]=]
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir} ${tmp_dir}
+    COMMAND sh -c [=[gen=$0 pp=$1 out=$2 inc=$3 tmp=$4; shift 4; "$gen" -replace -cs -ppPath "$pp" -t "$tmp" -d "$out" -I "$inc" "$@" > "$out/fastddsgen.log" 2>&1 || fail=1; for idl in "$@"; do test -f "$out/$(basename "$idl" .idl)PubSubTypes.cxx" || fail=1; done; if [ -n "$fail" ]; then cat "$out/fastddsgen.log"; exit 1; fi]=]
             ${FASTDDSGEN} ${DART_CPP} ${out_dir} ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_MODULE_DIR}
-            ${idl_paths}
+            ${tmp_dir} ${idl_paths}
     COMMAND ${CMAKE_COMMAND} -E touch_nocreate ${sources} ${headers}
     DEPENDS ${idl_paths}
     COMMENT "fastddsgen ${ARG_MODULE_DIR}: ${ARG_IDLS}"

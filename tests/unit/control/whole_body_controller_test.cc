@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "dart/core/error.h"
 #include "dart/sim/scene.h"
 
@@ -57,11 +59,15 @@ StandResult Stand(const WbcOptions& options, double seconds) {
 
 TEST(WholeBodyController, HoldsTheDefaultPoseWithTheRealGains) {
   const StandResult r = Stand(WbcOptions{}, 4.0);
-  EXPECT_LT(r.max_com_error, 0.01);
-  EXPECT_LT(std::abs(r.pelvis_drop), 0.01);
+  std::printf("measured com %.5f m, drop %.5f m, joints %.4f rad, residual %.3f N\n",
+              r.max_com_error, r.pelvis_drop, r.max_joint_error, r.mean_residual);
+  // Measured (2026-12-17): CoM 0.85 mm, pelvis drop 0.31 mm, joints 0.023 rad, mean residual
+  // 0.90 N; bounds about 30 % above.
+  EXPECT_LT(r.max_com_error, 0.0011);
+  EXPECT_LT(std::abs(r.pelvis_drop), 0.0004);
   EXPECT_LT(r.max_joint_error, 0.03);
-  EXPECT_EQ(r.last_points, 8);      // both soles, 4 corners each
-  EXPECT_LT(r.mean_residual, 3.0);  // 1 % of the weight (measured 1.2 N)
+  EXPECT_EQ(r.last_points, 8);  // both soles, 4 corners each
+  EXPECT_LT(r.mean_residual, 1.2);
   // The soles carry the robot's weight (33.34 kg).
   EXPECT_NEAR(r.last_vertical_force, 33.34 * 9.81, 10.0);
 }

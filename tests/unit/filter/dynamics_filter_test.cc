@@ -111,7 +111,7 @@ TEST(DynamicsFilter, ComAheadOfTheToesIsPulledBackOverTheFeet) {
   std::cerr << r.report.ToJson().dump(1) << "\n";
   EXPECT_EQ(r.report.before.zmp_outside_frames, 50);
   EXPECT_LE(r.report.after.zmp_outside_frames, 2);
-  EXPECT_GT(r.report.max_com_shift, 0.03);  // measured 0.047 m
+  EXPECT_GT(r.report.max_com_shift, 0.035);  // measured 0.047 m
   EXPECT_LT(r.report.after.max_sliding, 1e-3);
 }
 
@@ -159,16 +159,19 @@ TEST(DynamicsFilterOnData, DemoZmpInsideFeetFixedHandsOnTheBox) {
   const FilterResult r = FilterReference(clip, Robot(), FilterOptions{}, box);
   const FilterReport& rep = r.report;
   std::cerr << rep.ToJson().dump(1) << "\n";
-  // Measured (docs/filter.md): ZMP outside 156 -> 54 frames, total sliding 0.27 -> 0.004 m.
-  EXPECT_GT(rep.before.zmp_outside_frames, 120);
-  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 2);
-  EXPECT_LT(rep.after.total_sliding, 0.02);
-  EXPECT_LT(rep.after.max_penetration, 1e-3);
-  EXPECT_LE(rep.ik_failed_frames, 5) << rep.ik_failures;
-  EXPECT_LT(rep.after.mean_residual_force, rep.before.mean_residual_force);
-  // Holding hands are on the physics box's faces (the reference's are ~8 cm off them).
-  ASSERT_GT(rep.left_hold_frames, 100);
-  ASSERT_GT(rep.right_hold_frames, 100);
+  // Measured (docs/filter.md, 2026-12-17): ZMP outside 156 -> 30 frames, total sliding 0.27 ->
+  // 0.014 m, penetration 5.8 mm -> 5e-8 m, no IK failure, mean residual force 2.48 -> 0.42 N;
+  // bounds about 30 % above (the filter is deterministic for one build).
+  EXPECT_EQ(rep.before.zmp_outside_frames, 156);
+  EXPECT_LE(rep.after.zmp_outside_frames, 40);
+  EXPECT_LT(rep.after.total_sliding, 0.018);
+  EXPECT_LT(rep.after.max_penetration, 1e-5);
+  EXPECT_EQ(rep.ik_failed_frames, 0) << rep.ik_failures;
+  EXPECT_LT(rep.after.mean_residual_force, 0.55);
+  // Holding hands are on the physics box's faces (the reference's are ~8 cm off them); measured
+  // 254 and 275 hold frames.
+  ASSERT_GT(rep.left_hold_frames, 230);
+  ASSERT_GT(rep.right_hold_frames, 250);
   // The reference's hands sink into the smaller box or float off it; the filtered ones press
   // `squeeze` into its faces, within the IK's hold tolerance.
   const FilterOptions defaults;
@@ -190,8 +193,8 @@ TEST(DynamicsFilterOnData, DemoZmpInsideFeetFixedHandsOnTheBox) {
     std::cerr << (h == 0 ? "left" : "right") << " hand, hold frames within " << tolerance
               << " m of the squeeze depth: " << near_before[h] << " -> " << near_after[h]
               << " (within 2 mm: " << exact_after[h] << ") of " << holds[h] << "\n";
-    // Measured: both hands press 1 cm (+- 2 mm) in every hold frame.
-    EXPECT_GE(exact_after[h], 0.9 * holds[h]);
+    // Measured: both hands press 1 cm (+- 2 mm) in every hold frame (254 of 254, 275 of 275).
+    EXPECT_GE(exact_after[h], 0.98 * holds[h]);
     EXPECT_GT(exact_after[h], near_before[h]);
   }
   // The box path is the reference's.
@@ -207,13 +210,13 @@ TEST(DynamicsFilterOnData, WalkZmpInsideNoSliding) {
   const FilterResult r = FilterReference(clip, Robot(), FilterOptions{});
   const FilterReport& rep = r.report;
   std::cerr << rep.ToJson().dump(1) << "\n";
-  // Measured (docs/filter.md): ZMP outside 144 -> 2 frames, total sliding 0.27 -> 0.05 m (the
+  // Measured (docs/filter.md): ZMP outside 144 -> 2 frames, total sliding 0.27 -> 0.052 m (the
   // heel-strike and toe-off frames, tilted beyond stance.max_tilt, are swing for the filter and
-  // their lowest corner moves as the reference's does).
-  EXPECT_GT(rep.before.zmp_outside_frames, 120);
-  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 10);
-  EXPECT_LT(rep.after.total_sliding, 0.1);
-  EXPECT_LT(rep.after.max_penetration, 1e-3);
+  // their lowest corner moves as the reference's does), penetration 7 mm -> 7e-8 m.
+  EXPECT_EQ(rep.before.zmp_outside_frames, 144);
+  EXPECT_LE(rep.after.zmp_outside_frames, 3);
+  EXPECT_LT(rep.after.total_sliding, 0.068);
+  EXPECT_LT(rep.after.max_penetration, 1e-5);
   EXPECT_EQ(rep.ik_failed_frames, 0) << rep.ik_failures;
   EXPECT_EQ(rep.left_hold_frames + rep.right_hold_frames, 0);
 }
@@ -248,16 +251,17 @@ TEST(DynamicsFilterOnData, WalkTenToTwentyIsSmoothAndDynamicallyClean) {
   EXPECT_EQ(rep.ik_failed_frames, 0) << rep.ik_failures;
   const double acc_in = MaxJointAcceleration(clip), acc_out = MaxJointAcceleration(r.clip);
   std::cerr << "max joint acceleration " << acc_in << " -> " << acc_out << " rad/s^2\n";
-  // Measured: 294 -> 418 rad/s^2; max required force 419 -> 505 N (robot weight 327 N), torque
-  // excess 0, ZMP outside 306 -> 42 frames.
-  EXPECT_LT(acc_out, 2.0 * acc_in);
+  // Measured (docs/filter.md): 294 -> 418 rad/s^2; max required force 419 -> 505 N (robot
+  // weight 327 N), torque excess 0, mean residual 6.28 -> 0.39 N, ZMP outside 306 -> 42 frames;
+  // bounds about 30 % above.
+  EXPECT_LT(acc_out, 545.0);
   EXPECT_DOUBLE_EQ(rep.max_joint_acceleration_before, acc_in);
   EXPECT_DOUBLE_EQ(rep.max_joint_acceleration_after, acc_out);
-  EXPECT_LT(rep.after.max_required_force, 2.0 * rep.after.robot_weight);
-  EXPECT_LT(rep.after.max_torque_excess, 5.0) << rep.after.max_torque_excess_joint;
-  EXPECT_LT(rep.after.mean_residual_force, 2.0);
-  EXPECT_LE(rep.after.zmp_outside_frames, rep.before.zmp_outside_frames / 4);
-  EXPECT_LT(rep.after.max_penetration, 1e-3);
+  EXPECT_LT(rep.after.max_required_force, 660.0);
+  EXPECT_LT(rep.after.max_torque_excess, 1.0) << rep.after.max_torque_excess_joint;
+  EXPECT_LT(rep.after.mean_residual_force, 0.51);
+  EXPECT_LE(rep.after.zmp_outside_frames, 55);
+  EXPECT_LT(rep.after.max_penetration, 1e-5);
 }
 
 TEST(FilterOptions, DefaultConfigMatchesTheDefaults) {

@@ -32,21 +32,24 @@ TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
   const tracking::EvalReport r = Track("push", 0, "hand_forces: measured");
   EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
   ASSERT_TRUE(r.errors.has_box);
-  EXPECT_LT(r.errors.box_final_error, 0.3);
-  EXPECT_LT(r.errors.box_max_lift, 0.06) << "the box slides, it is not tipped over";
+  // Measured (docs/seeds.md): the box ends 0.10 m from the reference's, lifted at most 0.02 m,
+  // 0.97 m from where it started; bounds about 30 % off.
+  EXPECT_LT(r.errors.box_final_error, 0.13);
+  EXPECT_LT(r.errors.box_max_lift, 0.03) << "the box slides, it is not tipped over";
   const Eigen::Vector2d start(0.5, 0.0);  // configs/tasks/push.yaml seed.origin
   EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 0.9);
 }
 
 // Hand-off: both seeds tracked to the end, the box lifted from the floor towards the goal
-// height, with fitness near tau_f (0.478 and 0.510 in docs/seeds.md).
+// height: lifted 0.64 and 0.75 m, fitness 0.478 and 0.510 (docs/seeds.md).
 TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
+  const double lift[] = {0.64, 0.75}, fitness[] = {0.478, 0.510};
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(i);
     const tracking::EvalReport r = Track("handoff", i);
     EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-    EXPECT_GT(r.errors.box_max_lift, 0.5);
-    EXPECT_GT(r.fitness.fitness, 0.4);
+    EXPECT_GT(r.errors.box_max_lift, 0.8 * lift[i]);
+    EXPECT_NEAR(r.fitness.fitness, fitness[i], 0.03);
   }
 }
 
@@ -75,13 +78,16 @@ TEST(SeedTracking, HandoffCloseToTheChestKeepsTheBoxWhenItRisesFirst) {
 
 // Pick-and-place: every seed is carried to the end and put down near its place (the grip at
 // the box centre and the hands anchored on the reference box while it is carried).
+// Measured (docs/seeds.md): lifted 0.51-0.53 m, set down 0.17, 0.15, 0.07 and 0.03 m from the
+// reference's place; bounds about 30 % off (at least 2 cm).
 TEST(SeedTracking, PickPlaceSeedsAreCarriedToTheEnd) {
+  const double final_error[] = {0.22, 0.20, 0.09, 0.05};
   for (size_t i = 0; i < 4; ++i) {
     SCOPED_TRACE(i);
     const tracking::EvalReport r = Track("pick_place", i);
     EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-    EXPECT_GT(r.errors.box_max_lift, 0.4);
-    EXPECT_LT(r.errors.box_final_error, 0.25);
+    EXPECT_GT(r.errors.box_max_lift, 0.45);
+    EXPECT_LT(r.errors.box_final_error, final_error[i]);
   }
 }
 
@@ -104,7 +110,7 @@ TEST(SeedTracking, KickSeedStaysUpAndClearsTheThreshold) {
   EXPECT_DOUBLE_EQ(r.fitness.contact.value, 1.0);
   EXPECT_DOUBLE_EQ(r.fitness.tau_f, 0.001);
   EXPECT_TRUE(r.fitness.elite) << r.fitness.fitness;
-  EXPECT_GT(r.fitness.fitness, 0.5);
+  EXPECT_NEAR(r.fitness.fitness, 0.598, 0.03);
 }
 
 }  // namespace
