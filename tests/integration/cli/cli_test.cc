@@ -3,18 +3,16 @@
 // internal errors. Checked on the real binary, and on the rule itself with a command that fails
 // the way a bug would. Numeric flags reject NaN, infinities and values outside their range.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cli_checks.h"
 #include "dart/core/error.h"
+#include "dart/test_support/run_dart.h"
 #include "dart/test_support/shared_data.h"
 #include "dart/test_support/temp_dir.h"
 
@@ -22,17 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = dart::test_support::DartResult;
 
 const fs::path& Dir() {
   static const fs::path dir = dart::test_support::MakeTempDir("cli_test");
@@ -41,15 +29,7 @@ const fs::path& Dir() {
 
 // `dart ARGS` with `env` prepended (e.g. "DART_DOMAIN=x"), in Dir().
 Result Dart(const std::string& args, const std::string& env = "") {
-  const fs::path out = Dir() / "out.txt", err = Dir() / "err.txt";
-  const std::string cmd = "cd " + Dir().string() + " && " + env + " " + DART_BIN + " " + args +
-                          " > " + out.string() + " 2> " + err.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  return r;
+  return dart::test_support::RunDart(DART_BIN, args, Dir(), env);
 }
 
 void ExpectExit(const std::string& args, int code, const std::vector<std::string>& fragments,

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "dart/motion/clip_io.h"
+#include "dart/test_support/run_dart.h"
 #include "dart/test_support/shared_data.h"
 #include "dart/test_support/temp_dir.h"
 
@@ -19,27 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = 0;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = dart::test_support::DartResult;
 
 Result Dart(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string(DART_BIN) + " " + args + " > " + (dir / "out.txt").string() +
-                          " 2> " + (dir / "err.txt").string();
-  Result r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(dir / "out.txt");
-  r.err = Slurp(dir / "err.txt");
-  return r;
+  return dart::test_support::RunDart(DART_BIN, args, dir);
 }
 
 TEST(ArchiveCli, ImportShowExportReport) {

@@ -11,31 +11,17 @@
 #include <string>
 
 #include "dart/motion/clip_io.h"
+#include "dart/test_support/run_dart.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = 0;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = dart::test_support::DartResult;
+using dart::test_support::ReadText;
 
 Result Dart(const std::string& args, const fs::path& dir) {
-  const std::string cmd = std::string(DART_BIN) + " " + args + " > " + (dir / "out.txt").string() +
-                          " 2> " + (dir / "err.txt").string();
-  Result r;
-  r.code = std::system(cmd.c_str());
-  r.out = Slurp(dir / "out.txt");
-  r.err = Slurp(dir / "err.txt");
-  return r;
+  return dart::test_support::RunDart(DART_BIN, args, dir);
 }
 
 fs::path TempDir(const std::string& name) {
@@ -76,7 +62,7 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
   EXPECT_EQ(s["completed"], completed);
   EXPECT_EQ(s["elite"], elite);
   // The clips and the report are written.
-  EXPECT_EQ(nlohmann::json::parse(Slurp(out / "panel.json"))["summary"], s);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(out / "panel.json"))["summary"], s);
   ASSERT_TRUE(fs::exists(out / "panel.png"));
   EXPECT_GT(fs::file_size(out / "panel.png"), 5000u);  // the grid drawn, not an empty image
   for (const auto& row : j["rows"]) EXPECT_EQ(row["achieved_goal"].size(), 2u) << row.dump();
