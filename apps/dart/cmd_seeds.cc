@@ -34,6 +34,7 @@
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
 #include "eval_flags.h"
+#include "seeds_evaluate.h"
 
 namespace dart::cli {
 namespace {
@@ -370,8 +371,10 @@ void RunPanel(const PanelArgs& a) {
 }  // namespace
 
 void AddSeedsCommands(CLI::App& app) {
-  auto* seeds = app.add_subcommand("seeds", "Seed demonstrations: make and check them");
+  auto* seeds =
+      app.add_subcommand("seeds", "Seed demonstrations: make, check, panel and evaluate them");
   seeds->require_subcommand(1);
+  AddSeedsEvaluateCommand(*seeds);
 
   auto make = std::make_shared<MakeArgs>();
   auto* m = seeds->add_subcommand("make", "Author the seed clips of a task (IK + filter)");

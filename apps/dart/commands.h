@@ -12,13 +12,14 @@ void AddMotionCommands(CLI::App& app);      // dart import, dart inspect
 void AddMonitorCommand(CLI::App& app);      // dart monitor
 void AddServeCommand(CLI::App& app);        // dart serve <service>
 void AddRunCommand(CLI::App& app);          // dart run
+void AddPipelineCommands(CLI::App& app);    // dart pipeline pause|resume|stop
 void AddEvalCommand(CLI::App& app);         // dart eval
 void AddConfigCommands(CLI::App& app);      // dart config check
 void AddRenderCommand(CLI::App& app);       // dart render
 void AddTaskCommands(CLI::App& app);        // dart tasks list|show
 void AddFeasibilityCommand(CLI::App& app);  // dart feasibility
 void AddFilterCommand(CLI::App& app);       // dart filter
-void AddSeedsCommands(CLI::App& app);       // dart seeds make|check|panel
+void AddSeedsCommands(CLI::App& app);       // dart seeds make|check|panel|evaluate
 void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart generate
 void AddArchiveCommands(CLI::App& app);     // dart archive show|export|add
 void AddReportCommand(CLI::App& app);       // dart report

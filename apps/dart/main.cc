@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 
   // The explicit registry of subcommand groups (commands.h).
   dart::cli::AddRunCommand(app);
+  dart::cli::AddPipelineCommands(app);
   dart::cli::AddEvalCommand(app);
   dart::cli::AddConfigCommands(app);
   dart::cli::AddFeasibilityCommand(app);

@@ -2,6 +2,6 @@
 # Service lifecycle with its status heartbeat, the service runner, the unitree_hg CRC.
 dart_library(dds
   SOURCES src/participant.cc src/qos.cc src/service.cc src/service_runner.cc
-          src/shutdown_signal.cc src/demo_services.cc src/unitree_crc.cc
+          src/shutdown_signal.cc src/unitree_crc.cc
   DEPS dart::core dart::idl_dart dart::idl_unitree_hg fastrtps fastcdr
   PRIVATE_DEPS tinyxml2)

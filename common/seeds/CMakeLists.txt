@@ -2,7 +2,7 @@
 # pick-and-place): a keyframe script per task, a footstep gait with ZMP preview control, whole-body
 # IK per frame, the dynamics filter, and the checks of `dart seeds check` (docs/seeds.md).
 dart_library(seeds
-  SOURCES src/seed_options.cc src/seed_maker.cc src/seed_check.cc
+  SOURCES src/seed_options.cc src/seed_maker.cc src/seed_check.cc src/seed_set.cc
   DEPS dart::core dart::robot dart::motion dart::tasks dart::feasibility dart::kinematics
        dart::filter Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS dart::balance fmt::fmt mujoco::mujoco)

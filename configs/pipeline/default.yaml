@@ -1,44 +1,53 @@
-# The main job on the embedded default (`dart run`). Every key is documented in
-# docs/configuration.md; `dart run --set key=value` overrides one.
+# The main job (`dart run`, README): the loop of Algorithm 1 on pick-and-place from the project's
+# own four authored seeds, sized for about 15 minutes on 2 cores (docs/pipeline.md has the
+# measured time and what it reaches). docs/configuration.md documents every key; `dart run --set
+# key=value` overrides one.
 run:
-  name: default            # runs/<name>/
-  dir: runs                # relative to the working directory
+  name: pick_place
+  dir: runs
 
-robot:
-  model: robots/g1_29dof.xml                     # under configs/
-  check_urdf: reference/g1/unitree_g1_29dof_rev_1_0.urdf   # under shared/; "" skips the check
+task: pick_place
 
-# Seed demonstrations imported into runs/<name>/seeds/ (resampled to 50 fps, FK filled).
 seeds:
-  - name: pick_place_omomo
-    file: data/demos/omomo_sub3_largebox_003_g1.npz   # under shared/ (or an absolute path)
-    task: pick_place
-    # Optional overrides of the tracker's options (configs/trackers/<tracker>.yaml keys) for
-    # this seed: the demo is tracked to the end from its own first frame (docs/control.md).
-    tracker_options: {start_filtered: false}
-  - name: walk_lafan1
-    file: data/demos/lafan1_g1_walk2_subject1.csv
-    task: none
-    start_s: 0.0
-    end_s: 10.0
+  authored: true             # the task's default seed set (dart seeds make): kinematic seeds
+  config: seeds/default.yaml
+  files: []                  # more seeds: {file: F (under shared/), feasible: kinematic|dynamic}
 
-# Kinematic seed demonstrations authored by dart::seeds (`dart seeds make`, docs/seeds.md): the
-# default set of each task is made on first use into runs/<name>/seeds/<task>_NN.npz, checked
-# (report/seeds_check.json) and evaluated like the imported seeds.
-authored_seeds:
-  tasks: [push, kick, handoff, pick_place]   # [] for none
-  config: seeds/default.yaml                 # under configs/
-  # Tracker option overrides per task: the pushes are tracked with the measured hand-box
-  # contact forces as the hands' loads (the model of a gripped box knows no push force).
-  tracker_options:
-    push: {hand_forces: measured}
+loop:
+  generations: 1
+  iterations: 4              # per generation
+  samples: 12                # N_sampled: candidates per iteration
+  seed: 1
 
-# Every seed is tracked in MuJoCo and scored (runs/<name>/rollouts/, report/eval_<seed>.json).
+generator:
+  config: generator/default.yaml
+  set:                       # a small network for a CPU (docs/generator.md, "Speed")
+    model.width: 64
+    model.heads: 4
+    model.global_layers: 2
+    model.local_layers: 2
+    train.batch: 16
+    train.lr: 0.001
+    train.log_every: 20
+  pretrain_steps: 300
+  steps_per_iteration: 60
+  batch: 8
+  max_frames: 500            # 10 s at 50 fps
+
+trainer:
+  max_per_bin: 4
+
 eval:
-  tracker: wbc                      # a registered tracker: wbc (whole-body control), playback
-  fitness: fitness/default.yaml     # under configs/
+  tracker: wbc
+  evaluators: 1
+  workers: 2
+
+dispatcher:
+  max_attempts: 3
+  deadline_base_s: 120
+  deadline_per_clip_s: 20
+  ack_timeout_s: 30
 
 dds:
-  domain: 0               # DART_DOMAIN overrides
-  profile: loopback       # configs/dds/<profile>.xml
-  discovery_s: 2.0        # how long the monitor listens before it records the graph
+  domain: 0                  # DART_DOMAIN overrides
+  profile: loopback

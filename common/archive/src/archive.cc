@@ -359,6 +359,13 @@ std::vector<ResultRecord> Archive::Results(const ResultFilter& f) const {
   return out;
 }
 
+std::optional<ResultRecord> Archive::Result(const std::string& job_id) const {
+  sql::Stmt s(*db_, std::string("SELECT ") + kResultColumns + " FROM results WHERE job_id = ?1");
+  s.Bind(1, job_id);
+  if (!s.Step()) return std::nullopt;
+  return ReadResult(s, 0);
+}
+
 bool Archive::HasResult(const std::string& job_id) const {
   sql::Stmt s(*db_, "SELECT 1 FROM results WHERE job_id = ?1");
   s.Bind(1, job_id);

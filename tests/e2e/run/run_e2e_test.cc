@@ -1,6 +1,7 @@
-// `dart run` on configs/pipeline/default.yaml, as README's main-job command runs it, into a
-// temporary run folder on its own DDS domain: every stage leaves its files and the metrics say
-// what happened.
+// `dart run` on configs/pipeline/ci.yaml, embedded, into a temporary run folder on its own DDS
+// domain, checked against the run's archive: every job issued is accounted for exactly once,
+// every elite passes the elite rule in its bin, coverage grows beyond the seeds', the report is
+// there.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,100 +10,112 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
+
+#include "dart/archive/archive.h"
+#include "dart/archive/task_settings.h"
+#include "dart/report/coverage_history.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-nlohmann::json ReadJson(const fs::path& path) {
+std::string Read(const fs::path& path) {
   std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  return nlohmann::json::parse(in);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
-TEST(DartRun, DefaultPipelineWritesEveryStage) {
-  const fs::path dir = fs::temp_directory_path() / ("dart_run_e2e_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  const int domain = static_cast<int>(getpid() % 90) + 30;
-  const std::string command =
-      std::string(DART_BIN) + " run --set run.name=e2e --set run.dir=" + dir.string() +
-      " --set dds.domain=" + std::to_string(domain) + " --set 'authored_seeds.tasks=[kick]'" +
-      " > " + (dir.string() + ".log") + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir.string() << ".log";
+int Domain() { return static_cast<int>(getpid() % 90) + 30; }
 
-  const fs::path run = dir / "e2e";
-  const nlohmann::json metrics = ReadJson(run / "report" / "metrics.json");
-  EXPECT_EQ(metrics["run"], "e2e");
-  EXPECT_TRUE(metrics["robot"]["urdf_check"]["agrees"].get<bool>());
-  ASSERT_EQ(metrics["seeds"].size(), 2u);
-  for (const auto& seed : metrics["seeds"]) {
-    const std::string name = seed["name"];
-    EXPECT_TRUE(fs::exists(run / "seeds" / (name + ".npz"))) << name;
-    EXPECT_TRUE(fs::exists(run / "report" / ("feasibility_" + name + ".json"))) << name;
-    EXPECT_DOUBLE_EQ(seed["fps"].get<double>(), 50.0);
-    EXPECT_GT(seed["frames"].get<int>(), 300);
-    EXPECT_GT(seed["zmp_outside_fraction"].get<double>(), 0.0) << name;
+TEST(DartRun, CiLoopAccountsForEveryJobAndGrowsCoverage) {
+  const fs::path dir = dart::test_support::MakeTempDir("run_e2e");
+  const fs::path log = dir / "dart_run.log";
+  const std::string command =
+      std::string(DART_BIN) + " run -c " + DART_SOURCE_DIR +
+      "/configs/pipeline/ci.yaml --no-progress --set run.dir=" + dir.string() +
+      " --set dds.domain=" + std::to_string(Domain()) + " > " + log.string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << Read(log);
+  const fs::path run = dir / "ci";
+  const dart::archive::Archive archive = dart::archive::Archive::Open(run / "archive.sqlite");
+  EXPECT_EQ(archive.IntegrityCheck(), "ok");
+
+  // Every job issued has exactly one result: the kick seeds (content ids) and 2 iterations x 6
+  // candidates (<run>/g0/i<k>/e1/c<n>).
+  const auto results = archive.Results();
+  std::map<std::string, int> per_job;
+  int seeds = 0;
+  for (const auto& r : results) {
+    ++per_job[r.job_id];
+    seeds += r.job_id.rfind("seed:", 0) == 0;
   }
-  // The kick seed set was authored (4 clips), passed its checks and joined the evaluation.
-  ASSERT_EQ(metrics["authored_seeds"].size(), 4u);
-  for (const auto& seed : metrics["authored_seeds"]) {
-    EXPECT_EQ(seed["task"], "kick");
-    EXPECT_TRUE(seed["checks_passed"].get<bool>()) << seed["failures"];
-    EXPECT_TRUE(fs::exists(seed["file"].get<std::string>()));
-  }
-  EXPECT_TRUE(fs::exists(run / "seeds" / "kick_seeds.json"));
-  EXPECT_EQ(ReadJson(run / "report" / "seeds_check.json").size(), 4u);
-  ASSERT_EQ(metrics["eval"].size(), 6u);
-  for (const auto& eval : metrics["eval"]) {
-    const std::string name = eval["seed"];
-    EXPECT_TRUE(fs::exists(run / "rollouts" / (name + ".npz"))) << name;
-    EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
-    const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
-    EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
-    // Every seed is tracked to the end: the demo with the box (6.48 s), 10 s of the LAFAN1 walk
-    // and the four kicks (3.18 s each, docs/seeds.md).
-    EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
-    if (name.rfind("kick_", 0) == 0) {
-      EXPECT_NEAR(eval["tracked_duration_s"].get<double>(), 3.18, 0.02) << name;
-      // Fitness measured 0.598, 0.425, 0.470, 0.374 (docs/seeds.md); +-0.03 between builds.
-      const std::map<std::string, double> kick_fitness = {
-          {"kick_00", 0.598}, {"kick_01", 0.425}, {"kick_02", 0.470}, {"kick_03", 0.374}};
-      EXPECT_NEAR(eval["fitness"].get<double>(), kick_fitness.at(name), 0.03) << name;
-    } else {
-      EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
+  for (const auto& [id, n] : per_job) EXPECT_EQ(n, 1) << id;
+  EXPECT_EQ(seeds, 4);
+  for (int k = 0; k < 2; ++k) {
+    for (int c = 0; c < 6; ++c) {
+      char id[64];
+      std::snprintf(id, sizeof(id), "ci/g0/i%d/e1/c%04d", k, c);
+      EXPECT_EQ(per_job.count(id), 1u) << id;
     }
   }
-  // The embedded services (the stand-ins of dart/dds/demo_services.h: an echo evaluator and a
-  // probe dispatcher) joined the bus, and the monitor saw both and their topics.
-  EXPECT_EQ(metrics["dds"]["services"].get<int>(), 2);
-  const nlohmann::json graph = ReadJson(run / "report" / "dds_graph.json");
-  bool jobs = false, results = false;
-  for (const auto& topic : graph["topics"]) {
-    jobs |= topic["name"] == "dart/eval/jobs";
-    results |= topic["name"] == "dart/eval/results";
+  EXPECT_EQ(results.size(), 16u);
+
+  // Every elite passed the rule: fitness >= tau_f, and its achieved goal lies in its bin.
+  const auto settings = dart::archive::LoadTaskSettings(archive, "kick");
+  ASSERT_TRUE(settings.has_value());
+  const dart::tasks::BinGrid grid = settings->Grid();
+  const auto elites = archive.Elites();
+  ASSERT_FALSE(elites.empty());
+  for (const auto& e : elites) {
+    if (e.evaluated) {
+      EXPECT_GE(e.fitness, settings->tau_f) << e.job_id;
+    }
+    const Eigen::Map<const Eigen::VectorXd> goal(e.goal.data(),
+                                                 static_cast<Eigen::Index>(e.goal.size()));
+    EXPECT_EQ(grid.BinIndex(goal), e.bin) << e.job_id;
   }
-  EXPECT_TRUE(jobs && results) << graph.dump(2);
+
+  // Coverage after the loop against the seeds' alone (the seeds are the first elites).
+  const dart::report::CoverageHistory h = dart::report::ReplayCoverage(archive, "kick");
+  ASSERT_GT(h.seeds.size(), 0u);
+  const double seed_coverage = h.points[h.seeds.size() - 1].coverage;
+  const double coverage = h.counts.Coverage();
+  std::printf("coverage: seeds alone %.4f %%, after the loop %.4f %% (%lld elites, %zu seeds)\n",
+              100 * seed_coverage, 100 * coverage, static_cast<long long>(h.elites),
+              h.seeds.size());
+  EXPECT_GT(coverage, seed_coverage);
+
+  // The report, rebuilt after every iteration and at the end.
+  EXPECT_TRUE(fs::exists(run / "report" / "coverage.png"));
+  const nlohmann::json metrics = nlohmann::json::parse(Read(run / "report" / "metrics.json"));
+  EXPECT_TRUE(metrics.contains("tasks")) << metrics.dump(2);
   EXPECT_TRUE(fs::exists(run / "logs" / "run.log"));
-  fs::remove_all(dir);
-  fs::remove(dir.string() + ".log");
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "generator_v3.pt"));  // pretraining + 2 iterations
+  EXPECT_TRUE(fs::exists(run / "config.yaml"));
+  // A second `dart run` of the same run name refuses; --resume of a finished run says so.
+  const std::string again =
+      std::string(DART_BIN) + " run -c " + DART_SOURCE_DIR +
+      "/configs/pipeline/ci.yaml --no-progress --set run.dir=" + dir.string() + " > " +
+      (dir / "again.log").string() + " 2>&1";
+  EXPECT_NE(std::system(again.c_str()), 0);
+  EXPECT_NE(Read(dir / "again.log").find("--resume"), std::string::npos) << Read(dir / "again.log");
 }
 
 // A typo in the pipeline config stops the job before it does anything, naming the key.
 TEST(DartRun, UnknownKeyIsReportedWithTheNearestKey) {
-  const fs::path log = fs::temp_directory_path() / ("dart_run_e2e_bad_" + std::to_string(getpid()));
+  const fs::path dir = dart::test_support::MakeTempDir("run_e2e_bad");
+  const fs::path log = dir / "log";
   const std::string command = std::string(DART_BIN) +
                               " run --set dds.profle=loopback --set run.dir=/nonexistent-dart > " +
                               log.string() + " 2>&1";
-  EXPECT_NE(std::system(command.c_str()), 0);
-  std::ifstream in(log);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  EXPECT_NE(text.find("unknown key 'dds.profle'; did you mean 'dds.profile'?"), std::string::npos)
-      << text;
+  EXPECT_EQ(std::system(command.c_str()) >> 8, 1);
+  EXPECT_NE(Read(log).find("unknown key 'dds.profle'; did you mean 'dds.profile'?"),
+            std::string::npos)
+      << Read(log);
   EXPECT_FALSE(fs::exists("/nonexistent-dart"));
-  fs::remove(log);
 }
 
 }  // namespace

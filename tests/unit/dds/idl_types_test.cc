@@ -62,8 +62,14 @@ TEST(IdlTypes, DartTypeNamesAndKeys) {
   EXPECT_TRUE(dart::msg::ServiceStatus::isKeyDefined());
   EXPECT_TRUE(dart::msg::EvalJob::isKeyDefined());
   EXPECT_TRUE(dart::msg::EvalResult::isKeyDefined());
+  EXPECT_TRUE(dart::msg::EvalAck::isKeyDefined());
+  EXPECT_EQ(dart::msg::EvalAckPubSubType().getName(), std::string("dart::msg::EvalAck"));
   EXPECT_FALSE(dart::msg::GoalBatch::isKeyDefined());
-  EXPECT_FALSE(dart::msg::ModelUpdate::isKeyDefined());
+  EXPECT_FALSE(dart::msg::GoalRequest::isKeyDefined());
+  EXPECT_FALSE(dart::msg::TrainRequest::isKeyDefined());
+  // Keyed by task and by model kind: keep-last 1 per task and per kind for late readers.
+  EXPECT_TRUE(dart::msg::ArchiveStats::isKeyDefined());
+  EXPECT_TRUE(dart::msg::ModelUpdate::isKeyDefined());
 }
 
 // The archive's summary carries coverage with its three counts (docs/curriculum.md) through CDR.

@@ -7,11 +7,10 @@
 #include <fstream>
 
 #include "dart/core/error.h"
-#include "dart/dds/demo_services.h"
 #include "dart/dds/qos.h"
 #include "dart/dds/topics.h"
+#include "dart/test_support/test_domain.h"
 #include "evalPubSubTypes.h"
-#include "test_domain.h"
 
 namespace dart::dds {
 namespace {
@@ -101,41 +100,6 @@ TEST(Qos, XmlProfilesAgreeWithCodeDefaults) {
   EXPECT_EQ(DefaultWriterQos(TopicClass::kWork).history().kind, fdds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(DefaultWriterQos(TopicClass::kModels).publish_mode().kind,
             fdds::ASYNCHRONOUS_PUBLISH_MODE);
-}
-
-TEST(PubSub, LargeEvalJobArrivesIntactAcrossParticipants) {
-  auto writer_side = LoopbackParticipant("writer");
-  auto reader_side = LoopbackParticipant("reader");
-  EXPECT_NE(writer_side->GuidPrefix(), reader_side->GuidPrefix());
-  Subscriber<dart::msg::EvalJobPubSubType> sub(reader_side, topics::kEvalJobs, TopicClass::kWork);
-  Publisher<dart::msg::EvalJobPubSubType> pub(writer_side, topics::kEvalJobs, TopicClass::kWork);
-  ASSERT_TRUE(pub.WaitForReaders(1, milliseconds(10000)));
-
-  dart::msg::EvalJob job;
-  job.job_id("job-large-1");
-  job.worker_id("evaluator-0");
-  job.task("pick_and_place");
-  job.attempt(2);
-  job.goal({0.3, -0.9, 0.1});
-  job.clip(MakeDemoClip(600));  // 600 frames x (3+4+29+3+4) floats = 103 KB: fragmented
-  const std::size_t bytes = dart::msg::EvalJob::getCdrSerializedSize(job);
-  ASSERT_GT(bytes, 64u * 1024u);
-  pub.Write(job);
-
-  ASSERT_TRUE(sub.WaitForData(milliseconds(10000)));
-  auto got = sub.Take();
-  ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(got->job_id(), job.job_id());
-  EXPECT_EQ(got->worker_id(), job.worker_id());
-  EXPECT_EQ(got->task(), "pick_and_place");
-  EXPECT_EQ(got->attempt(), 2u);
-  EXPECT_EQ(got->goal(), job.goal());
-  EXPECT_EQ(got->clip().num_frames(), 600u);
-  EXPECT_EQ(got->clip().joint_pos(), job.clip().joint_pos());
-  EXPECT_EQ(got->clip().root_pos(), job.clip().root_pos());
-  EXPECT_EQ(got->clip().object_quat(), job.clip().object_quat());
-  EXPECT_EQ(got->clip().metadata_json(), job.clip().metadata_json());
-  EXPECT_TRUE(got->clip() == job.clip());
 }
 
 TEST(PubSub, CallbackSubscriberAndTopicReuse) {

@@ -7,70 +7,18 @@
 #include <map>
 
 #include "dart/core/error.h"
-#include "dart/dds/demo_services.h"
 #include "dart/dds/service_runner.h"
 #include "dart/dds/topics.h"
-#include "test_domain.h"
+#include "dart/test_support/status_watcher.h"
+#include "dart/test_support/test_domain.h"
 
 namespace dart::dds {
 namespace {
 
 using std::chrono::milliseconds;
 using testing::LoopbackParticipant;
+using testing::StatusWatcher;
 using testing::TestDomain;
-
-// Records every status sample and liveliness change seen on dart/status.
-class StatusWatcher {
- public:
-  explicit StatusWatcher(std::shared_ptr<Participant> participant) {
-    Subscriber<dart::msg::ServiceStatusPubSubType>::Callbacks cb;
-    cb.on_sample = [this](const dart::msg::ServiceStatus& s, const fdds::SampleInfo&) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      states_[s.service_id().c_str()].push_back(s.state());
-      last_[s.service_id().c_str()] = s;
-      cv_.notify_all();
-    };
-    cb.on_liveliness = [this](const fdds::LivelinessChangedStatus& status) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      alive_ = status.alive_count;
-      not_alive_ = status.not_alive_count;
-      cv_.notify_all();
-    };
-    reader_ = std::make_unique<Subscriber<dart::msg::ServiceStatusPubSubType>>(
-        participant, topics::kStatus, TopicClass::kStatus, cb);
-  }
-  bool WaitForState(const std::string& id, ServiceState state, milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout,
-                        [&] { return last_.count(id) > 0 && last_.at(id).state() == state; });
-  }
-  bool WaitForHeartbeats(const std::string& id, uint64_t n, milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout,
-                        [&] { return last_.count(id) > 0 && last_.at(id).heartbeat() >= n; });
-  }
-  bool WaitForLiveliness(int alive, int not_alive, milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return alive_ == alive && not_alive_ == not_alive; });
-  }
-  std::vector<ServiceState> States(const std::string& id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return states_[id];
-  }
-  dart::msg::ServiceStatus Last(const std::string& id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return last_.at(id);
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::map<std::string, std::vector<ServiceState>> states_;
-  std::map<std::string, dart::msg::ServiceStatus> last_;
-  int alive_ = 0;
-  int not_alive_ = 0;
-  std::unique_ptr<Subscriber<dart::msg::ServiceStatusPubSubType>> reader_;
-};
 
 class FlakyService : public Service {
  public:
@@ -144,10 +92,17 @@ TEST(Service, FailingHookMovesToError) {
   EXPECT_EQ(service.state(), ServiceState::SERVICE_ERROR);
 }
 
+// A service that only publishes its status.
+class Beating : public Service {
+ public:
+  Beating() : Service({.id = "hb", .kind = "heartbeat"}) {}
+  ~Beating() override { Shutdown(); }
+};
+
 TEST(Service, LivelinessLostWhenHeartbeatStops) {
   auto monitor_side = LoopbackParticipant("watcher");
   StatusWatcher watcher(monitor_side);
-  HeartbeatService service({.id = "hb", .kind = "heartbeat"});
+  Beating service;
   service.Configure(LoopbackParticipant("service"));
   service.Activate();
   ASSERT_TRUE(watcher.WaitForState("hb", ServiceState::SERVICE_ACTIVE, milliseconds(10000)));
@@ -162,39 +117,6 @@ TEST(Service, LivelinessLostWhenHeartbeatStops) {
   EXPECT_LT(lost_after, 4.0);
   service.PauseHeartbeat(false);
   ASSERT_TRUE(watcher.WaitForLiveliness(1, 0, milliseconds(5000)));
-}
-
-TEST(ServiceRunner, EmbeddedEchoAndProbeExchangeJobs) {
-  ServiceRunner runner({.domain_id = TestDomain(), .profile = "loopback", .name = "embedded"});
-  auto& echo =
-      runner.Add(std::make_unique<EchoService>(ServiceOptions{.id = "echo-a", .kind = "echo"}));
-  auto& probe = runner.Add(
-      std::make_unique<ProbeService>(ServiceOptions{.id = "probe-a", .kind = "probe"},
-                                     ProbeOptions{.target = "echo-a", .period = milliseconds(50)}));
-  auto watcher_side = LoopbackParticipant("watcher");
-  StatusWatcher watcher(watcher_side);
-  runner.Start();
-  EXPECT_EQ(echo.state(), ServiceState::SERVICE_ACTIVE);
-  EXPECT_EQ(probe.state(), ServiceState::SERVICE_ACTIVE);
-  // Wait until the probe reports results in its status counters.
-  bool got = false;
-  for (int i = 0; i < 100 && !got; ++i) {
-    std::this_thread::sleep_for(milliseconds(100));
-    watcher.WaitForHeartbeats("probe-a", 1, milliseconds(100));
-    try {
-      const dart::msg::ServiceStatus last = watcher.Last("probe-a");  // keep it alive
-      for (const auto& c : last.counters()) {
-        if (c.name() == "results_received" && c.value() >= 3) got = true;
-      }
-    } catch (const std::out_of_range&) {
-    }
-  }
-  EXPECT_TRUE(got);
-  runner.Stop();
-  EXPECT_EQ(echo.state(), ServiceState::SERVICE_FINALIZED);
-  EXPECT_EQ(probe.state(), ServiceState::SERVICE_FINALIZED);
-  EXPECT_TRUE(watcher.WaitForState("echo-a", ServiceState::SERVICE_FINALIZED, milliseconds(5000)));
-  EXPECT_TRUE(watcher.WaitForState("probe-a", ServiceState::SERVICE_FINALIZED, milliseconds(5000)));
 }
 
 }  // namespace

@@ -77,6 +77,8 @@ class Archive {
   std::vector<BinDiscovery> DiscoveryOrder(const std::string& task) const;
   std::vector<ResultRecord> Results(const ResultFilter& filter = {}) const;  // by id
   bool HasResult(const std::string& job_id) const;
+  // The stored result of a job id (the first one inserted), if any.
+  std::optional<ResultRecord> Result(const std::string& job_id) const;
   ResumeState Resume() const;
   TaskCounts Counts(const std::string& task) const;
   SizeInfo Size() const;

@@ -1,6 +1,6 @@
-// Small demo services that exercise the bus with real IDL types until the pipeline services
-// (archive, generator, evaluator, trainer, orchestrator) exist; `dart serve` runs them and the
-// integration tests use them as two real processes.
+// Stand-in services that exercise the bus with real IDL types; `dart serve` runs them and the
+// integration tests use them as real processes. They live beside the pipeline services, not in
+// the DDS library.
 //   heartbeat: only publishes its ServiceStatus.
 //   echo:      a stand-in evaluator: answers every EvalJob addressed to it (or to nobody) with
 //              an EvalResult that evaluates nothing (fitness 0, error "echo: not evaluated",
@@ -16,9 +16,15 @@
 
 #include "dart/dds/pubsub.h"
 #include "dart/dds/service.h"
+#include "dart/motion/clip.h"
 #include "evalPubSubTypes.h"
 
-namespace dart::dds {
+namespace dart::demo {
+
+using dds::Publisher;
+using dds::Service;
+using dds::ServiceOptions;
+using dds::Subscriber;
 
 class HeartbeatService : public Service {
  public:
@@ -70,7 +76,7 @@ class ProbeService : public Service {
   uint64_t next_job_ = 0;
 };
 
-// A test clip: frames of a slow sway, 29 joints, with an object.
-dart::msg::MotionClip MakeDemoClip(uint32_t frames, float fps = 50.0f);
+// A clip of a slow sway: `frames` frames, 29 joints, with an object.
+motion::Clip SwayClip(int frames, double fps = 50.0);
 
-}  // namespace dart::dds
+}  // namespace dart::demo

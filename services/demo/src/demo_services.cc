@@ -1,30 +1,35 @@
-#include "dart/dds/demo_services.h"
+#include "dart/demo/demo_services.h"
 
 #include <cmath>
 
 #include "dart/core/log.h"
-#include "dart/dds/shutdown_signal.h"
 #include "dart/dds/topics.h"
+#include "dart/wire/clip_message.h"
 
-namespace dart::dds {
+namespace dart::demo {
 
-dart::msg::MotionClip MakeDemoClip(uint32_t frames, float fps) {
-  constexpr uint32_t kJoints = 29;
-  dart::msg::MotionClip clip;
-  clip.fps(fps);
-  clip.num_frames(frames);
-  clip.num_joints(kJoints);
-  for (uint32_t t = 0; t < frames; ++t) {
-    const float phase = static_cast<float>(t) / fps;
-    clip.root_pos().insert(clip.root_pos().end(), {0.1f * std::sin(phase), 0.0f, 0.79f});
-    clip.root_quat().insert(clip.root_quat().end(), {1.0f, 0.0f, 0.0f, 0.0f});
-    for (uint32_t j = 0; j < kJoints; ++j) {
-      clip.joint_pos().push_back(0.2f * std::sin(phase + static_cast<float>(j)));
-    }
-    clip.object_pos().insert(clip.object_pos().end(), {0.5f, 0.0f, 0.2f});
-    clip.object_quat().insert(clip.object_quat().end(), {1.0f, 0.0f, 0.0f, 0.0f});
+using dds::NowNs;
+using dds::TopicClass;
+namespace topics = dds::topics;
+
+motion::Clip SwayClip(int frames, double fps) {
+  constexpr int kJoints = 29;
+  motion::Clip clip;
+  clip.fps = fps;
+  clip.root_pos.resize(frames, 3);
+  clip.root_quat.resize(frames, 4);
+  clip.joint_pos.resize(frames, kJoints);
+  clip.object_pos.resize(frames, 3);
+  clip.object_quat.resize(frames, 4);
+  for (int t = 0; t < frames; ++t) {
+    const double phase = t / fps;
+    clip.root_pos.row(t) << 0.1 * std::sin(phase), 0.0, 0.79;
+    clip.root_quat.row(t) << 1, 0, 0, 0;
+    for (int j = 0; j < kJoints; ++j) clip.joint_pos(t, j) = 0.2 * std::sin(phase + j);
+    clip.object_pos.row(t) << 0.5, 0.0, 0.2;
+    clip.object_quat.row(t) << 1, 0, 0, 0;
   }
-  clip.metadata_json(R"({"source":"demo"})");
+  clip.metadata["source"] = "demo";
   return clip;
 }
 
@@ -42,7 +47,7 @@ void EchoService::OnConfigure() {
 
 void EchoService::OnActivate() {
   Subscriber<dart::msg::EvalJobPubSubType>::Callbacks callbacks;
-  callbacks.on_sample = [this](const dart::msg::EvalJob& job, const fdds::SampleInfo&) {
+  callbacks.on_sample = [this](const dart::msg::EvalJob& job, const dds::fdds::SampleInfo&) {
     if (job.worker_id().size() > 0 && job.worker_id() != id()) return;
     Count("jobs_received");
     Answer(job);
@@ -87,7 +92,7 @@ void ProbeService::OnConfigure() {
   Subscriber<dart::msg::EvalResultPubSubType>::Callbacks callbacks;
   const std::string prefix = id() + "/";
   callbacks.on_sample = [this, prefix](const dart::msg::EvalResult& result,
-                                       const fdds::SampleInfo&) {
+                                       const dds::fdds::SampleInfo&) {
     if (std::string(result.job_id().c_str()).rfind(prefix, 0) == 0) Count("results_received");
   };
   results_ = std::make_unique<Subscriber<dart::msg::EvalResultPubSubType>>(
@@ -100,7 +105,8 @@ void ProbeService::OnActivate() {
 }
 
 void ProbeService::SendLoop() {
-  const dart::msg::MotionClip clip = MakeDemoClip(probe_.clip_frames);
+  const dart::msg::MotionClip clip =
+      wire::ToMessage(SwayClip(static_cast<int>(probe_.clip_frames)));
   while (sending_) {
     dart::msg::EvalJob job;
     job.job_id(fmt::format("{}/{}", id(), next_job_++));
@@ -134,4 +140,4 @@ void ProbeService::OnShutdown() {
   jobs_.reset();
 }
 
-}  // namespace dart::dds
+}  // namespace dart::demo

@@ -1,4 +1,4 @@
-// Each test process gets its own DDS domain (as Fast DDS's own tests do), so parallel tests on
+// Each test process gets its own DDS domain id (as Fast DDS's own tests do), so parallel tests on
 // one host never hear each other; the loopback profile keeps them off the network.
 #pragma once
 

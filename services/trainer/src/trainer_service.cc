@@ -1,0 +1,206 @@
+#include "dart/trainer/trainer_service.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <regex>
+
+#include "dart/archive/archive.h"
+#include "dart/core/error.h"
+#include "dart/core/log.h"
+#include "dart/dds/topics.h"
+#include "dart/generator/generator.h"
+#include "dart/motion/features.h"
+#include "dart/report/run_report.h"
+#include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/trainer/training_set.h"
+#include "dart/wire/model_message.h"
+
+namespace dart::trainer {
+namespace fs = std::filesystem;
+
+std::optional<std::pair<uint32_t, fs::path>> LatestCheckpoint(const fs::path& dir) {
+  std::optional<std::pair<uint32_t, fs::path>> best;
+  if (!fs::is_directory(dir)) return best;
+  const std::regex name("generator_v([0-9]{1,9})\\.pt");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string file = e.path().filename().string();
+    if (!e.is_regular_file() || !std::regex_match(file, m, name)) continue;
+    const auto v = static_cast<uint32_t>(std::stoul(m[1].str()));
+    if (!best || v > best->first) best = std::make_pair(v, e.path());
+  }
+  return best;
+}
+
+TrainerService::TrainerService(dds::ServiceOptions service, TrainerOptions options)
+    : Service(std::move(service)), options_(std::move(options)) {
+  if (options_.max_per_bin < 1) Fail("trainer {}: max_per_bin must be >= 1", id());
+  options_.generator.Validate();
+}
+
+TrainerService::~TrainerService() { Shutdown(); }
+
+void TrainerService::OnConfigure() {
+  fs::create_directories(options_.run_dir / "checkpoints");
+  models_ = std::make_unique<dds::Publisher<dart::msg::ModelUpdatePubSubType>>(
+      participant_ptr(), dds::topics::kModels, dds::TopicClass::kModels);
+  // A restarted run: the latest checkpoint goes out again for generators that start later.
+  if (auto latest = LatestCheckpoint(options_.run_dir / "checkpoints")) {
+    dart::msg::ModelUpdate u;
+    u.kind(dart::msg::ModelKind::MODEL_GENERATOR);
+    u.version(latest->first);
+    u.format("dart-generator");
+    u.run_name(options_.run_name);
+    u.task(generator::Generator::Load(latest->second).task_name());
+    u.created_ns(dds::NowNs());
+    u.note("republished at start: " + latest->second.filename().string());
+    wire::SetModelBytes(latest->second, u);
+    Publish(u);
+    SetMessage(fmt::format("latest model version {}", latest->first));
+  }
+}
+
+void TrainerService::OnActivate() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = false;
+  }
+  worker_ = std::thread([this] { Work(); });
+  dds::Subscriber<dart::msg::TrainRequestPubSubType>::Callbacks cb;
+  cb.on_sample = [this](const dart::msg::TrainRequest& r, const dds::fdds::SampleInfo&) {
+    if (r.run_name() != options_.run_name) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!seen_.insert(r.request_id()).second) return;
+      queue_.push_back(r);
+    }
+    cv_.notify_all();
+  };
+  requests_ = std::make_unique<dds::Subscriber<dart::msg::TrainRequestPubSubType>>(
+      participant_ptr(), dds::topics::kTrainRequests, dds::TopicClass::kGoals, cb);
+}
+
+void TrainerService::Work() {
+  while (true) {
+    dart::msg::TrainRequest request;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      request = queue_.front();
+      queue_.pop_front();
+    }
+    const auto start = std::chrono::steady_clock::now();
+    dart::msg::ModelUpdate update;
+    try {
+      update = request.kind() == dart::msg::ModelKind::MODEL_GENERATOR ? TrainGenerator(request)
+                                                                       : TrainTracker(request);
+    } catch (const std::exception& e) {
+      update = dart::msg::ModelUpdate();
+      update.kind(request.kind());
+      update.error(e.what());
+      Count("errors");
+      spdlog::error("trainer {}: request {}: {}", id(), request.request_id(), e.what());
+    }
+    update.run_name(request.run_name());
+    update.task(request.task());
+    update.request_id(request.request_id());
+    update.generation(request.generation());
+    update.iteration(request.iteration());
+    update.created_ns(dds::NowNs());
+    Count("train_ms", static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                std::chrono::steady_clock::now() - start)
+                                                .count()));
+    Publish(update);
+  }
+}
+
+dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequest& request) {
+  const std::unique_ptr<tasks::Task> task = tasks::LoadTask(request.task());
+  const archive::Archive archive = archive::Archive::Open(report::ArchivePath(options_.run_dir));
+  const TrainingSet set = SelectTrainingSet(archive, task->name(), options_.max_per_bin);
+  const fs::path dir = options_.run_dir / "checkpoints";
+  const auto latest = LatestCheckpoint(dir);
+  const int steps = std::max<int>(1, static_cast<int>(request.steps()));
+  std::unique_ptr<generator::Generator> gen;
+  if (request.fresh() || !latest) {
+    generator::GeneratorOptions o = options_.generator;
+    o.train.steps = steps;
+    const robot::RobotModel robot = robot::RobotModel::Load();
+    gen = std::make_unique<generator::Generator>(
+        o, motion::FrameFeatures::FromJointTable(robot.joints(), task->has_box()), *task);
+  } else {
+    gen = std::make_unique<generator::Generator>(generator::Generator::Load(latest->second));
+    if (gen->task_name() != task->name()) {
+      Fail("{} was trained for task {}, not {}", latest->second.string(), gen->task_name(),
+           task->name());
+    }
+    gen->SetTrainSteps(steps);
+  }
+  spdlog::info("trainer {}: {} the {} generator on {} rollouts ({} elites in {} bins), {} steps",
+               id(), request.fresh() || !latest ? "pretraining" : "retraining", task->name(),
+               set.clips.size(), set.elites, set.bins, steps);
+  const generator::TrainReport report = gen->Train(set.clips, *task);
+  const uint32_t version = latest ? latest->first + 1 : 1;
+  const fs::path file = dir / fmt::format("generator_v{}.pt", version);
+  const fs::path part = dir / fmt::format("generator_v{}.pt.part", version);
+  gen->Save(part);
+  fs::rename(part, file);
+  dart::msg::ModelUpdate u;
+  u.kind(dart::msg::ModelKind::MODEL_GENERATOR);
+  u.version(version);
+  u.format("dart-generator");
+  u.note(
+      fmt::format("{} rollouts of {} elites in {} bins (at most {} per bin), {} steps{}, loss "
+                  "{:.4g} -> {:.4g}, {:.1f} s",
+                  set.clips.size(), set.elites, set.bins, options_.max_per_bin, steps,
+                  request.fresh() || !latest ? " from scratch"
+                                             : " from version " + std::to_string(latest->first),
+                  report.first_loss, report.last_loss, report.seconds));
+  wire::SetModelBytes(file, u);
+  Count("generator_trainings");
+  SetMessage(fmt::format("model version {}: {}", version, u.note()));
+  spdlog::info("trainer {}: version {}: {}", id(), version, u.note());
+  return u;
+}
+
+dart::msg::ModelUpdate TrainerService::TrainTracker(const dart::msg::TrainRequest& request) {
+  dart::msg::ModelUpdate u;
+  u.kind(dart::msg::ModelKind::MODEL_TRACKER);
+  u.version(0);
+  u.format("none");
+  u.note(fmt::format(
+      "tracker training skipped (generation {}): the {} tracker has no trainable parameters",
+      request.generation(), options_.tracker));
+  Count("tracker_skipped");
+  spdlog::info("trainer {}: {}", id(), u.note());
+  return u;
+}
+
+void TrainerService::Publish(const dart::msg::ModelUpdate& update) {
+  try {
+    models_->Write(update);
+  } catch (const Error& e) {
+    spdlog::error("trainer {}: {}", id(), e.what());
+  }
+}
+
+void TrainerService::OnDeactivate() {
+  requests_.reset();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void TrainerService::OnShutdown() {
+  if (worker_.joinable()) OnDeactivate();
+  if (models_) models_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
+  models_.reset();
+}
+
+}  // namespace dart::trainer

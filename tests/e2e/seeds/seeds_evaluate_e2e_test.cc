@@ -1,0 +1,91 @@
+// `dart seeds evaluate` on configs/pipeline/seeds.yaml (what `dart run` did before the loop ran
+// as services) into a temporary run folder on its own DDS domain: every stage leaves its files
+// and the metrics say what happened.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+TEST(SeedsEvaluate, WritesEveryStage) {
+  const fs::path dir = fs::temp_directory_path() / ("dart_seeds_e2e_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const int domain = static_cast<int>(getpid() % 90) + 30;
+  const std::string command =
+      std::string(DART_BIN) + " seeds evaluate --set run.name=e2e --set run.dir=" + dir.string() +
+      " --set dds.domain=" + std::to_string(domain) + " --set 'authored_seeds.tasks=[kick]'" +
+      " > " + (dir.string() + ".log") + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir.string() << ".log";
+
+  const fs::path run = dir / "e2e";
+  const nlohmann::json metrics = ReadJson(run / "report" / "metrics.json");
+  EXPECT_EQ(metrics["run"], "e2e");
+  EXPECT_TRUE(metrics["robot"]["urdf_check"]["agrees"].get<bool>());
+  ASSERT_EQ(metrics["seeds"].size(), 2u);
+  for (const auto& seed : metrics["seeds"]) {
+    const std::string name = seed["name"];
+    EXPECT_TRUE(fs::exists(run / "seeds" / (name + ".npz"))) << name;
+    EXPECT_TRUE(fs::exists(run / "report" / ("feasibility_" + name + ".json"))) << name;
+    EXPECT_DOUBLE_EQ(seed["fps"].get<double>(), 50.0);
+    EXPECT_GT(seed["frames"].get<int>(), 300);
+    EXPECT_GT(seed["zmp_outside_fraction"].get<double>(), 0.0) << name;
+  }
+  // The kick seed set was authored (4 clips), passed its checks and joined the evaluation.
+  ASSERT_EQ(metrics["authored_seeds"].size(), 4u);
+  for (const auto& seed : metrics["authored_seeds"]) {
+    EXPECT_EQ(seed["task"], "kick");
+    EXPECT_TRUE(seed["checks_passed"].get<bool>()) << seed["failures"];
+    EXPECT_TRUE(fs::exists(seed["file"].get<std::string>()));
+  }
+  EXPECT_TRUE(fs::exists(run / "seeds" / "kick_seeds.json"));
+  EXPECT_EQ(ReadJson(run / "report" / "seeds_check.json").size(), 4u);
+  ASSERT_EQ(metrics["eval"].size(), 6u);
+  for (const auto& eval : metrics["eval"]) {
+    const std::string name = eval["seed"];
+    EXPECT_TRUE(fs::exists(run / "rollouts" / (name + ".npz"))) << name;
+    EXPECT_TRUE(fs::exists(run / "report" / ("eval_" + name + ".png"))) << name;
+    const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
+    EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
+    // Every seed is tracked to the end: the demo with the box (6.48 s), 10 s of the LAFAN1 walk
+    // and the four kicks (3.18 s each, docs/seeds.md).
+    EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
+    if (name.rfind("kick_", 0) == 0) {
+      EXPECT_NEAR(eval["tracked_duration_s"].get<double>(), 3.18, 0.02) << name;
+      // Fitness measured 0.598, 0.425, 0.470, 0.374 (docs/seeds.md); +-0.03 between builds.
+      const std::map<std::string, double> kick_fitness = {
+          {"kick_00", 0.598}, {"kick_01", 0.425}, {"kick_02", 0.470}, {"kick_03", 0.374}};
+      EXPECT_NEAR(eval["fitness"].get<double>(), kick_fitness.at(name), 0.03) << name;
+    } else {
+      EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
+    }
+  }
+  // The embedded services (the stand-ins of services/demo: an echo evaluator and a
+  // probe dispatcher) joined the bus, and the monitor saw both and their topics.
+  EXPECT_EQ(metrics["dds"]["services"].get<int>(), 2);
+  const nlohmann::json graph = ReadJson(run / "report" / "dds_graph.json");
+  bool jobs = false, results = false;
+  for (const auto& topic : graph["topics"]) {
+    jobs |= topic["name"] == "dart/eval/jobs";
+    results |= topic["name"] == "dart/eval/results";
+  }
+  EXPECT_TRUE(jobs && results) << graph.dump(2);
+  EXPECT_TRUE(fs::exists(run / "logs" / "run.log"));
+  fs::remove_all(dir);
+  fs::remove(dir.string() + ".log");
+}
+
+}  // namespace

@@ -1,0 +1,254 @@
+// The trainer's training set (per-bin balancing) on a real archive, its checkpoint numbering,
+// and the trainer and generator services over real DDS: a TrainRequest answered by a
+// ModelUpdate whose bytes match their SHA-256, loaded by the generator service, which then
+// turns a GoalBatch into candidates on dart/eval/candidates.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "dart/archive/archive.h"
+#include "dart/archive/elite_rule.h"
+#include "dart/archive/task_settings.h"
+#include "dart/curriculum/curriculum_options.h"
+#include "dart/dds/topics.h"
+#include "dart/generator_service/generator_service.h"
+#include "dart/report/run_report.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/test_support/temp_dir.h"
+#include "dart/test_support/test_domain.h"
+#include "dart/trainer/trainer_service.h"
+#include "dart/trainer/training_set.h"
+#include "dart/wire/clip_message.h"
+#include "dart/wire/model_message.h"
+
+namespace dart::trainer {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+// A pick-and-place rollout carrying the box by (dx, dy), with some arm motion.
+motion::Clip Carry(double dx, double dy, int frames = 80) {
+  motion::Clip c;
+  c.fps = 50;
+  c.root_pos = motion::RowMatrix::Zero(frames, 3);
+  c.root_quat = motion::RowMatrix::Zero(frames, 4);
+  c.joint_pos = motion::RowMatrix::Zero(frames, 29);
+  c.object_pos = motion::RowMatrix::Zero(frames, 3);
+  c.object_quat = motion::RowMatrix::Zero(frames, 4);
+  for (int t = 0; t < frames; ++t) {
+    const double s = static_cast<double>(t) / (frames - 1);
+    c.root_pos.row(t) << s * dx, s * dy, 0.78;
+    c.root_quat(t, 0) = 1;
+    for (int j = 0; j < 29; ++j) c.joint_pos(t, j) = 0.2 * std::sin(0.1 * t + j);
+    c.object_pos.row(t) << 0.5 + s * dx, s * dy, 0.2 + 0.3 * std::sin(M_PI * s);
+    c.object_quat(t, 0) = 1;
+  }
+  c.metadata["task"] = "pick_place";
+  return c;
+}
+
+// An archive in `run_dir` with elites carrying the box by each displacement, fitness given.
+void FillArchive(const fs::path& run_dir,
+                 const std::vector<std::tuple<std::string, double, double, double>>& elites) {
+  archive::Archive a = archive::Archive::Open(report::ArchivePath(run_dir));
+  const auto task = tasks::LoadTask("pick_place");
+  const archive::TaskSettings settings = archive::TaskSettings::FromTask(
+      *task, curriculum::CurriculumOptions::LoadDefault("pick_place"), 1e-3);
+  archive::StoreTaskSettings(a, settings);
+  std::vector<motion::Clip> clips;
+  clips.reserve(elites.size());
+  std::vector<archive::Entry> entries;
+  for (const auto& [id, fitness, dx, dy] : elites) {
+    clips.push_back(Carry(dx, dy));
+    archive::Entry e;
+    e.result.job_id = id;
+    e.result.task = "pick_place";
+    e.result.fitness = e.result.product = fitness;
+    e.result.gate = 1;
+    const Eigen::VectorXd g = task->AchievedGoal(clips.back());
+    e.result.achieved_goal = {g(0), g(1)};
+    archive::ApplyEliteRule(settings.Grid(), 1e-3, e.result);
+    e.rollout = e.reference = &clips.back();
+    entries.push_back(e);
+  }
+  a.InsertBatch(entries);
+}
+
+TEST(TrainingSet, AtMostMaxPerBinTheFittestFirst) {
+  const auto dir = test_support::MakeTempDir("trainer_set");
+  // Five elites in the bin of (1.00, 0.00), one in another bin.
+  FillArchive(dir, {{"a", 0.1, 1.0, 0.0},
+                    {"b", 0.5, 1.001, 0.0},
+                    {"c", 0.3, 1.002, 0.001},
+                    {"d", 0.2, 1.003, 0.0},
+                    {"e", 0.4, 1.001, 0.002},
+                    {"f", 0.05, -1.0, 0.5}});
+  const archive::Archive a = archive::Archive::Open(report::ArchivePath(dir));
+  const TrainingSet set = SelectTrainingSet(a, "pick_place", 2);
+  EXPECT_EQ(set.elites, 6);
+  EXPECT_EQ(set.bins, 2);
+  ASSERT_EQ(set.clips.size(), 3u);
+  std::set<std::string> chosen;
+  for (const int64_t id : set.elite_ids) {
+    for (const auto& e : a.Elites()) {
+      if (e.id == id) chosen.insert(e.job_id);
+    }
+  }
+  EXPECT_EQ(chosen, (std::set<std::string>{"b", "e", "f"}));
+  EXPECT_THROW(SelectTrainingSet(a, "kick", 2), Error);
+}
+
+TEST(Checkpoints, TheLatestIsTheHighestVersion) {
+  const auto dir = test_support::MakeTempDir("trainer_ckpt");
+  EXPECT_FALSE(LatestCheckpoint(dir / "none").has_value());
+  for (const char* f : {"generator_v3.pt", "generator_v12.pt", "generator_v7.pt.part",
+                        "generator_vx.pt", "notes.txt"}) {
+    std::ofstream(dir / f) << "x";
+  }
+  const auto latest = LatestCheckpoint(dir);
+  ASSERT_TRUE(latest.has_value());
+  EXPECT_EQ(latest->first, 12u);
+  EXPECT_EQ(latest->second.filename(), "generator_v12.pt");
+}
+
+TEST(CandidateSeed, DependsOnTheIdAndTheSeedOnly) {
+  using generator_service::CandidateSeed;
+  EXPECT_EQ(CandidateSeed(1, "r/g0/i1/e1/c0003"), CandidateSeed(1, "r/g0/i1/e1/c0003"));
+  EXPECT_NE(CandidateSeed(1, "r/g0/i1/e1/c0003"), CandidateSeed(1, "r/g0/i1/e1/c0004"));
+  EXPECT_NE(CandidateSeed(1, "r/g0/i1/e1/c0003"), CandidateSeed(2, "r/g0/i1/e1/c0003"));
+}
+
+TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
+  const auto dir = test_support::MakeTempDir("trainer_dds");
+  FillArchive(dir, {{"a", 0.2, 1.0, 0.0}, {"b", 0.2, 0.5, -0.5}});
+  TrainerOptions t;
+  t.run_dir = dir;
+  t.run_name = "tt";
+  t.generator.model.width = 16;
+  t.generator.model.heads = 2;
+  t.generator.model.global_layers = 1;
+  t.generator.model.local_layers = 1;
+  t.generator.history = 4;
+  t.generator.horizon = 8;
+  t.generator.train.batch = 4;
+  t.generator.train.log_every = 1;
+  t.generator.diffusion.train_steps = 50;
+  t.generator.diffusion.ddim_steps = 2;
+  t.generator.sample.max_frames = 30;
+  TrainerService trainer({.id = "tt/trainer", .kind = "trainer"}, t);
+  trainer.Configure(dds::testing::LoopbackParticipant("trainer"));
+  trainer.Activate();
+  generator_service::GeneratorServiceOptions g;
+  g.run_name = "tt";
+  g.work_dir = dir / "received";
+  g.batch = 2;
+  generator_service::GeneratorService gen({.id = "tt/generator", .kind = "generator"}, g);
+  gen.Configure(dds::testing::LoopbackParticipant("generator"));
+  gen.Activate();
+
+  auto side = dds::testing::LoopbackParticipant("orchestrator");
+  std::mutex mutex;
+  std::vector<dart::msg::ModelUpdate> updates;
+  std::vector<dart::msg::EvalJob> candidates;
+  dds::Subscriber<dart::msg::ModelUpdatePubSubType>::Callbacks mcb;
+  mcb.on_sample = [&](const dart::msg::ModelUpdate& u, const dds::fdds::SampleInfo&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    updates.push_back(u);
+  };
+  dds::Subscriber<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
+                                                           dds::TopicClass::kModels, mcb);
+  dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks ccb;
+  ccb.on_sample = [&](const dart::msg::EvalJob& j, const dds::fdds::SampleInfo&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    candidates.push_back(j);
+  };
+  dds::Subscriber<dart::msg::EvalJobPubSubType> cand(side, dds::topics::kCandidates,
+                                                     dds::TopicClass::kWork, ccb);
+  dds::Publisher<dart::msg::TrainRequestPubSubType> requests(side, dds::topics::kTrainRequests,
+                                                             dds::TopicClass::kGoals);
+  dds::Publisher<dart::msg::GoalBatchPubSubType> goals(side, dds::topics::kGoals,
+                                                       dds::TopicClass::kGoals);
+  ASSERT_TRUE(requests.WaitForReaders(1, seconds(10)));
+  ASSERT_TRUE(goals.WaitForReaders(1, seconds(10)));
+
+  dart::msg::TrainRequest r;
+  r.request_id(7);
+  r.run_name("tt");
+  r.task("pick_place");
+  r.kind(dart::msg::ModelKind::MODEL_GENERATOR);
+  r.fresh(true);
+  r.steps(3);
+  requests.Write(r);
+  auto wait = [&](auto pred) {
+    for (int i = 0; i < 1500; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (pred()) return true;
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait([&] { return !updates.empty(); }));
+  dart::msg::ModelUpdate u;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    u = updates.back();
+  }
+  EXPECT_EQ(u.error(), "");
+  EXPECT_EQ(u.request_id(), 7u);
+  EXPECT_EQ(u.version(), 1u);
+  EXPECT_EQ(u.format(), "dart-generator");
+  EXPECT_EQ(wire::Sha256Hex(u.bytes()), u.sha256().to_string());
+  EXPECT_EQ(wire::ReadFileBytes(dir / "checkpoints" / "generator_v1.pt"), u.bytes());
+  EXPECT_NE(u.note().find("2 rollouts of 2 elites in 2 bins"), std::string::npos) << u.note();
+  ASSERT_TRUE(wait([&] { return gen.model_version() == 1; }));
+
+  // The tracker step is answered as skipped.
+  r.request_id(8);
+  r.kind(dart::msg::ModelKind::MODEL_TRACKER);
+  requests.Write(r);
+  ASSERT_TRUE(wait([&] { return updates.size() >= 2 && updates.back().request_id() == 8; }));
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(updates.back().version(), 0u);
+    EXPECT_NE(updates.back().note().find("tracker training skipped"), std::string::npos);
+  }
+
+  dart::msg::GoalBatch b;
+  b.batch_id(9);
+  b.run_name("tt");
+  b.task("pick_place");
+  b.job_prefix("tt/g0/i0/e1");
+  b.generator_version(1);
+  for (int i = 0; i < 3; ++i) {
+    dart::msg::Goal goal;
+    goal.goal({0.8 + 0.1 * i, -0.2});
+    goal.zone(dart::msg::GoalZone::ZONE_EXPLORE);
+    b.goals().push_back(goal);
+  }
+  goals.Write(b);
+  ASSERT_TRUE(wait([&] { return candidates.size() >= 3; }));
+  std::lock_guard<std::mutex> lock(mutex);
+  std::set<std::string> ids;
+  for (const auto& c : candidates) {
+    ids.insert(c.job_id().to_string());
+    EXPECT_EQ(c.worker_id(), "");
+    EXPECT_EQ(c.generator_version(), 1u);
+    EXPECT_EQ(c.source(), dart::msg::ClipSource::SOURCE_GENERATED);
+    const motion::Clip clip = wire::FromMessage(c.clip(), c.job_id().to_string());
+    EXPECT_GE(clip.frames(), 5);
+    EXPECT_LE(clip.frames(), 30);
+    EXPECT_TRUE(clip.has_object());
+  }
+  EXPECT_EQ(ids,
+            (std::set<std::string>{"tt/g0/i0/e1/c0000", "tt/g0/i0/e1/c0001", "tt/g0/i0/e1/c0002"}));
+}
+
+}  // namespace
+}  // namespace dart::trainer
