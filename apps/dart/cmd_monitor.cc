@@ -1,5 +1,7 @@
 // dart monitor: lists the live services (from their ServiceStatus) and the DDS graph (from
-// discovery) of one domain, with message rates for the topics whose types dart knows.
+// discovery) of one domain, with message rates for the topics whose types dart knows; with
+// --pipeline, the loop instead (the orchestrator's PipelineState and the archive's ArchiveStats:
+// generation, iteration, phase, jobs, coverage, each worker's jobs and the age of its oldest).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include "dart/dds/participant.h"
 #include "dart/dds/shutdown_signal.h"
 #include "dart/monitor/graph_monitor.h"
+#include "dart/orchestrator/pipeline_watch.h"
 
 namespace dart::cli {
 
@@ -22,7 +25,41 @@ struct MonitorArgs {
   bool json = false;
   double window_s = 2.0;
   double duration_s = 0.0;
+  bool pipeline = false;
+  std::string run;
 };
+
+// The loop's view, printed once after the window or refreshed every second.
+void MonitorPipeline(const MonitorArgs& args, int domain) {
+  auto participant = dds::Participant::Create(
+      {.domain_id = domain, .profile = args.profile, .name = "dart monitor --pipeline"});
+  orchestrator::PipelineWatcher watcher(participant, args.run);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto print = [&] {
+    const orchestrator::PipelineView view = watcher.View();
+    // The run's own elapsed time when the orchestrator says when it started.
+    const double run_s =
+        view.state && view.state->started_ns() > 0
+            ? static_cast<double>(view.state->updated_ns() - view.state->started_ns()) * 1e-9
+            : elapsed();
+    fmt::print("{}", orchestrator::ProgressText(view, run_s));
+    std::fflush(stdout);
+  };
+  if (args.once) {
+    dds::ShutdownSignal::WaitFor(
+        std::chrono::milliseconds(static_cast<int64_t>(args.window_s * 1000)));
+    print();
+    return;
+  }
+  while (!dds::ShutdownSignal::WaitFor(std::chrono::seconds(1))) {
+    fmt::print("\033[2J\033[H");
+    print();
+    if (args.duration_s > 0 && elapsed() >= args.duration_s) break;
+  }
+}
 }  // namespace
 
 void AddMonitorCommand(CLI::App& app) {
@@ -42,9 +79,19 @@ void AddMonitorCommand(CLI::App& app) {
                   "Without --once: stop after this many seconds (0: until Ctrl-C)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([args] {
+  cmd->add_flag("--pipeline", args->pipeline,
+                "Show the loop (dart run) instead of the graph: generation, iteration, jobs, "
+                "coverage, jobs per worker and their age (profile loopback unless --profile)");
+  cmd->add_option("--run", args->run, "With --pipeline: only this run (default: any)");
+  cmd->callback([args, cmd] {
     const int domain = args->domain >= 0 ? args->domain : dds::DomainIdFromEnv(0);
     dds::ShutdownSignal::Install();
+    if (args->pipeline) {
+      // The loop's configurations use the loopback profile: so does its monitor unless told.
+      if (cmd->count("--profile") == 0) args->profile = "loopback";
+      MonitorPipeline(*args, domain);
+      return;
+    }
     monitor::GraphMonitor graph({.domain_id = domain, .profile = args->profile});
     auto print = [&] {
       const monitor::GraphSnapshot snap = graph.Snapshot();

@@ -1,7 +1,7 @@
 # The main job (`dart run`, README): the loop of Algorithm 1 on pick-and-place from the project's
-# own four authored seeds, sized for about 15 minutes on 2 cores (docs/pipeline.md has the
-# measured time and what it reaches). docs/configuration.md documents every key; `dart run --set
-# key=value` overrides one.
+# own four authored seeds, meant for about 15 minutes on 2 cores (docs/pipeline.md says what has
+# been measured). docs/configuration.md documents every key; `dart run --set key=value` overrides
+# one.
 run:
   name: pick_place
   dir: runs

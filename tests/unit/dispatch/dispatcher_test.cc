@@ -1,6 +1,7 @@
 // The dispatcher's rules, step by step on a clock of our own.
 #include "dart/dispatch/dispatcher.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -11,6 +12,9 @@
 
 namespace dart::dispatch {
 namespace {
+
+// "j3", "w1": an id (built with fmt, not operator+: GCC 12 warns falsely on "j" + to_string).
+std::string Id(const char* prefix, int i) { return fmt::format("{}{}", prefix, i); }
 
 using std::chrono::milliseconds;
 using std::chrono::seconds;
@@ -40,7 +44,7 @@ class DispatcherTest : public ::testing::Test {
     now_ += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   }
   void AddJobs(int n, double clip_s = 1.0) {
-    for (int i = 0; i < n; ++i) d_.AddJob("j" + std::to_string(next_++), clip_s);
+    for (int i = 0; i < n; ++i) d_.AddJob(Id("j", next_++), clip_s);
   }
   std::map<std::string, int> PerWorker(const std::vector<Assignment>& a) {
     std::map<std::string, int> out;
@@ -199,11 +203,11 @@ TEST_F(DispatcherTest, FailsAfterMaxAttemptsWithEveryReasonAndWaitsForTheRecords
   AddJobs(1);
   d_.OnArchiveStatus("archive", true, now_);
   for (int i = 0; i < 3; ++i) {
-    Worker("w" + std::to_string(i), 1);
+    Worker(Id("w", i), 1);
     const auto step = d_.Poll(now_);
     ASSERT_EQ(step.assignments.size(), 1u) << i;
     EXPECT_EQ(step.assignments[0].attempt, i);
-    d_.OnWorkerLost("w" + std::to_string(i), "lost liveliness", now_);
+    d_.OnWorkerLost(Id("w", i), "lost liveliness", now_);
   }
   EXPECT_EQ(d_.State("j0"), JobState::kFailing);
   Worker("w9", 1);
@@ -377,7 +381,7 @@ TEST_F(DispatcherTest, RandomFaultsKeepTheInvariants) {
     std::mt19937_64 rng(seed);
     TimePoint now = Clock::now();
     const int jobs = 60;
-    for (int i = 0; i < jobs; ++i) d.AddJob("j" + std::to_string(i), 1.0);
+    for (int i = 0; i < jobs; ++i) d.AddJob(Id("j", i), 1.0);
     const std::vector<std::string> workers = {"w0", "w1", "w2", "w3"};
     std::map<std::string, bool> up = {{"w0", true}, {"w1", true}, {"w2", true}, {"w3", true}};
     bool archive_up = true;

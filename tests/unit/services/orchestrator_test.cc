@@ -13,7 +13,7 @@ namespace {
 using test_support::ExpectError;
 
 TEST(PipelineOptions, ReadsTheShippedConfigurations) {
-  for (const char* file : {"pipeline/ci.yaml", "pipeline/default.yaml"}) {
+  for (const char* file : {"pipeline/ci.yaml", "pipeline/default.yaml", "pipeline/paper.yaml"}) {
     const PipelineOptions o = PipelineOptions::Load(ConfigPath(file).string(), {});
     EXPECT_FALSE(o.run_name.empty()) << file;
     EXPECT_TRUE(o.authored_seeds) << file;
@@ -27,6 +27,13 @@ TEST(PipelineOptions, ReadsTheShippedConfigurations) {
   EXPECT_EQ(ci.generator.history, 10);      // the rest as that file says
   EXPECT_EQ(ci.generator.sample.max_frames, 200);
   EXPECT_EQ(ci.run_dir, std::filesystem::path("runs") / "ci");
+  // The paper's settings: g = 4, k = 10, N_sampled = 3,000.
+  const PipelineOptions paper =
+      PipelineOptions::Load(ConfigPath("pipeline/paper.yaml").string(), {"task=push"});
+  EXPECT_EQ(paper.generations, 4);
+  EXPECT_EQ(paper.iterations, 10);
+  EXPECT_EQ(paper.samples, 3000);
+  EXPECT_EQ(paper.task, "push");
 }
 
 TEST(PipelineOptions, OverridesAndErrors) {
