@@ -32,14 +32,23 @@ train:
   steps: 20000         # optimiser steps
   batch: 64            # windows per step
   lr: 0.0002           # AdamW learning rate
+  lr_schedule: constant  # constant | cosine: from lr down to lr_final_fraction * lr over the call's steps
+  warmup_steps: 0      # linear warm-up of the learning rate over the first steps of a train call
+  lr_final_fraction: 0.1  # cosine: the last step's lr / lr
   weight_decay: 0.0    # AdamW weight decay
   ema: 0.99            # decay of the EMA weights used for sampling
   window_stride: 4     # frames between the anchors of training windows
   seed: 1              # weights, batches and training noise
   log_every: 50        # one loss-curve point per this many steps (the mean over them)
+  mirror: false        # also train on the left-right mirror image of every clip (goals mirrored in y)
 
 sample:
   max_frames: 1500     # length limit of a generated clip (frames, start frames included)
-  goal_tolerance: 0.1  # stop once |achieved goal - goal| <= this (task units, e.g. m)
-  min_segments: 1      # segments generated before the goal test applies
+  stop: goal           # goal: stop once the goal is met | rest: at the end of the object's set-down
+  goal_tolerance: 0.1  # goal: stop once |achieved goal - goal| <= this (task units, e.g. m)
+  min_segments: 1      # goal: segments generated before the goal test applies
+  rest_motion: 0.3     # rest: m the object must first have moved from its start
+  rest_speed: 0.1      # rest: m/s below which the object is still
+  rest_time: 0.5       # rest: s it must stay still; the clip is cut at the end of that rest
+  rest_on_floor: true  # rest: the rest counts only within 3 cm of the object's start height
   max_batch: 8         # windows per batched denoiser call (larger batches run in parts; CPU: 8, a GPU wants 64+)

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "dart/core/error.h"
+#include "dart/motion/mirror.h"
 #include "dit.h"
 
 namespace dart::generator {
@@ -76,6 +77,23 @@ void CopyParameters(torch::nn::Module& from, torch::nn::Module& to) {
 }
 
 }  // namespace
+
+int ObjectRestEnd(const motion::Clip& clip, const SampleOptions& sample) {
+  if (!clip.has_object() || clip.frames() < 2) return 0;
+  const int need = std::max(1, static_cast<int>(std::lround(sample.rest_time * clip.fps)));
+  const Eigen::Vector3d start = clip.ObjectPos(0);
+  double moved = 0.0;
+  int run = 0;
+  for (int t = 1; t < clip.frames(); ++t) {
+    const Eigen::Vector3d p = clip.ObjectPos(t);
+    const double speed = (p - clip.ObjectPos(t - 1)).norm() * clip.fps;
+    const bool on_floor = !sample.rest_on_floor || std::abs(p.z() - start.z()) < 0.03;
+    run = moved > sample.rest_motion && speed < sample.rest_speed && on_floor ? run + 1 : 0;
+    moved = std::max(moved, (p - start).norm());
+    if (run >= need) return t + 1;
+  }
+  return 0;
+}
 
 Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& goal,
                                 const motion::Clip& clip, int anchor_frame) {
@@ -265,8 +283,13 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
   std::vector<motion::RowMatrix> feats;
   std::vector<Eigen::VectorXd> conds;
   std::vector<motion::Clip> starts;
-  for (size_t i = 0; i < clips.size(); ++i) {
-    const motion::Clip light = LightPrefix(clips[i], clips[i].frames());
+  std::vector<motion::Clip> lights;
+  for (const motion::Clip& clip : clips) {
+    lights.push_back(LightPrefix(clip, clip.frames()));
+    if (m.options.train.mirror) lights.push_back(motion::MirrorClip(lights.back()));
+  }
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const motion::Clip& light = lights[i];
     if (m.codec.layout().with_object() && !light.has_object()) {
       Fail("generator: training clip {} has no object, but task {} needs one", i, m.task);
     }
@@ -354,6 +377,10 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
     const torch::Tensor pred = m.model->forward(xt, level, tmain, cond, tdrop);
     const torch::Tensor loss =
         ((pred - x0).square() * loss_mask).sum() / (loss_mask.sum() * b * dim);
+    const double lr = ScheduledLr(to, s);
+    for (auto& group : m.optimizer->param_groups()) {
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    }
     m.optimizer->zero_grad();
     loss.backward();
     torch::nn::utils::clip_grad_norm_(m.model->parameters(), 1.0);
@@ -642,9 +669,20 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
       }
       out.contacts.resize(total, 0);
       ++segments[b];
-      if (out.frames() >= m.options.sample.max_frames || add <= 0) {
+      const SampleOptions& so = m.options.sample;
+      const int rest_end = so.stop == StopRule::kRest ? ObjectRestEnd(out, so) : 0;
+      if (rest_end > 0) {
+        // Cut at the end of the object's rest (the set-down).
+        out.root_pos.conservativeResize(rest_end, 3);
+        out.root_quat.conservativeResize(rest_end, 4);
+        out.joint_pos.conservativeResize(rest_end, Eigen::NoChange);
+        out.object_pos.conservativeResize(rest_end, 3);
+        out.object_quat.conservativeResize(rest_end, 4);
+        out.contacts.resize(rest_end, 0);
         done[b] = true;
-      } else if (segments[b] >= m.options.sample.min_segments) {
+      } else if (out.frames() >= so.max_frames || add <= 0) {
+        done[b] = true;
+      } else if (so.stop == StopRule::kGoal && segments[b] >= so.min_segments) {
         const Eigen::VectorXd achieved = task.AchievedGoal(out);
         if ((achieved - goals[b]).norm() <= m.options.sample.goal_tolerance) done[b] = true;
       }

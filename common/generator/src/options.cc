@@ -2,9 +2,23 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "dart/core/error.h"
 
 namespace dart::generator {
+
+double ScheduledLr(const TrainOptions& to, int s) {
+  double lr = to.lr;
+  if (to.warmup_steps > 0 && s < to.warmup_steps) lr *= (s + 1.0) / to.warmup_steps;
+  if (to.lr_schedule == LrSchedule::kCosine && to.steps > 1) {
+    const double f = static_cast<double>(s) / (to.steps - 1);
+    lr *= to.lr_final_fraction +
+          (1.0 - to.lr_final_fraction) * 0.5 * (1.0 + std::cos(std::numbers::pi * f));
+  }
+  return lr;
+}
 
 GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   GeneratorOptions o;
@@ -39,6 +53,13 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   o.train.steps = static_cast<int>(train.GetInt("steps", o.train.steps, Range::Between(0, 1e9)));
   o.train.batch = static_cast<int>(train.GetInt("batch", o.train.batch, Range::Between(1, 1e6)));
   o.train.lr = train.GetDouble("lr", o.train.lr, Range::Between(0, 1));
+  o.train.lr_schedule = train.GetEnum("lr_schedule", {"constant", "cosine"}, "constant") == "cosine"
+                            ? LrSchedule::kCosine
+                            : LrSchedule::kConstant;
+  o.train.warmup_steps =
+      static_cast<int>(train.GetInt("warmup_steps", o.train.warmup_steps, Range::Between(0, 1e9)));
+  o.train.lr_final_fraction =
+      train.GetDouble("lr_final_fraction", o.train.lr_final_fraction, Range::Between(0, 1));
   o.train.weight_decay =
       train.GetDouble("weight_decay", o.train.weight_decay, Range::Between(0, 1));
   o.train.ema = train.GetDouble("ema", o.train.ema, Range::Between(0, 1));
@@ -47,10 +68,18 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   o.train.seed = train.GetInt("seed", o.train.seed, Range::AtLeast(0));
   o.train.log_every =
       static_cast<int>(train.GetInt("log_every", o.train.log_every, Range::Between(1, 1e9)));
+  o.train.mirror = train.GetBool("mirror", o.train.mirror);
 
   const Config sample = config.Section("sample", true);
   o.sample.max_frames =
       static_cast<int>(sample.GetInt("max_frames", o.sample.max_frames, Range::Between(2, 1e7)));
+  o.sample.stop = sample.GetEnum("stop", {"goal", "rest"}, "goal") == "rest" ? StopRule::kRest
+                                                                             : StopRule::kGoal;
+  o.sample.rest_motion =
+      sample.GetDouble("rest_motion", o.sample.rest_motion, Range::Between(0, 100));
+  o.sample.rest_speed = sample.GetDouble("rest_speed", o.sample.rest_speed, Range::Between(0, 100));
+  o.sample.rest_time = sample.GetDouble("rest_time", o.sample.rest_time, Range::Between(0, 100));
+  o.sample.rest_on_floor = sample.GetBool("rest_on_floor", o.sample.rest_on_floor);
   o.sample.goal_tolerance =
       sample.GetDouble("goal_tolerance", o.sample.goal_tolerance, Range::AtLeast(0));
   o.sample.min_segments = static_cast<int>(
@@ -76,16 +105,22 @@ std::string GeneratorOptions::ToYaml() const {
       "flat_layers: {}, mlp_ratio: {}, dropout: {}}}\n"
       "diffusion: {{train_steps: {}, ddim_steps: {}, unmask_prob: {}, unmask_fraction: {}, "
       "goal_drop_prob: {}, guidance: {}}}\n"
-      "train: {{steps: {}, batch: {}, lr: {}, weight_decay: {}, ema: {}, window_stride: {}, "
-      "seed: {}, log_every: {}}}\n"
-      "sample: {{max_frames: {}, goal_tolerance: {}, min_segments: {}, max_batch: {}}}\n",
+      "train: {{steps: {}, batch: {}, lr: {}, lr_schedule: {}, warmup_steps: {}, "
+      "lr_final_fraction: {}, weight_decay: {}, ema: {}, window_stride: {}, "
+      "seed: {}, log_every: {}, mirror: {}}}\n"
+      "sample: {{max_frames: {}, stop: {}, goal_tolerance: {}, min_segments: {}, rest_motion: {}, "
+      "rest_speed: {}, rest_time: {}, rest_on_floor: {}, max_batch: {}}}\n",
       device, history, horizon, model.architecture == Architecture::kFlat ? "flat" : "dual",
       model.width, model.heads, model.global_layers, model.local_layers, model.flat_layers,
       model.mlp_ratio, model.dropout, diffusion.train_steps, diffusion.ddim_steps,
       diffusion.unmask_prob, diffusion.unmask_fraction, diffusion.goal_drop_prob,
-      diffusion.guidance, train.steps, train.batch, train.lr, train.weight_decay, train.ema,
-      train.window_stride, train.seed, train.log_every, sample.max_frames, sample.goal_tolerance,
-      sample.min_segments, sample.max_batch);
+      diffusion.guidance, train.steps, train.batch, train.lr,
+      train.lr_schedule == LrSchedule::kCosine ? "cosine" : "constant", train.warmup_steps,
+      train.lr_final_fraction, train.weight_decay, train.ema, train.window_stride, train.seed,
+      train.log_every, train.mirror, sample.max_frames,
+      sample.stop == StopRule::kRest ? "rest" : "goal", sample.goal_tolerance, sample.min_segments,
+      sample.rest_motion, sample.rest_speed, sample.rest_time, sample.rest_on_floor,
+      sample.max_batch);
 }
 
 void GeneratorOptions::Validate() const {

@@ -46,6 +46,11 @@ struct TrainReport {
 Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& goal,
                                 const motion::Clip& clip, int anchor_frame);
 
+// StopRule::kRest: the frame count at which a clip ends (the end of the first rest of its object
+// after the object moved more than sample.rest_motion from its start), or 0 when it has not
+// come to rest yet (or has no object).
+int ObjectRestEnd(const motion::Clip& clip, const SampleOptions& sample);
+
 class Generator {
  public:
   // A fresh, untrained generator for `task` (its goal dims; its box decides whether the

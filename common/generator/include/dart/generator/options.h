@@ -32,21 +32,52 @@ struct DiffusionOptions {
   double guidance = 2.0;         // CFG weight w: x0 = x0_u + w (x0_c - x0_u); 0 = unconditional
 };
 
+enum class LrSchedule {
+  kConstant,  // lr throughout (after the warm-up)
+  kCosine,    // from lr down to lr_final_fraction * lr along a half cosine over the call's steps
+};
+
 struct TrainOptions {
   int steps = 20000;
   int batch = 64;
   double lr = 2e-4;
+  LrSchedule lr_schedule = LrSchedule::kConstant;
+  int warmup_steps = 0;            // linear warm-up from 0 over the first steps of a Train call
+  double lr_final_fraction = 0.1;  // kCosine: the last step's lr / lr
   double weight_decay = 0.0;
   double ema = 0.99;      // EMA decay of the sampling weights
   int window_stride = 4;  // frames between training window anchors
   int64_t seed = 1;
   int log_every = 50;  // loss curve point every N steps
+  // Also train on the left-right mirror image of every clip (dart/motion/mirror.h; the G1 is
+  // symmetric), labelled with its own achieved goal: twice the clips, goals mirrored in y.
+  bool mirror = false;
+};
+
+// The learning rate of step `s` (0-based) of a Train call of `train.steps` steps: the warm-up,
+// then the schedule.
+double ScheduledLr(const TrainOptions& train, int s);
+
+// How a stitched clip ends, besides the length limit.
+enum class StopRule {
+  // Once |achieved goal - goal| <= goal_tolerance (after min_segments segments).
+  kGoal,
+  // Once the object, having moved (rest_motion), comes to rest: its speed stays below
+  // rest_speed for rest_time, and (rest_on_floor) it is within 3 cm of its start height. The clip
+  // is cut at the end of that rest: a pick-and-place ends at the set-down wherever that is, a
+  // push or a kick once the box stops, a hand-off (rest_on_floor false) once it is presented.
+  kRest,
 };
 
 struct SampleOptions {
-  int max_frames = 1500;        // length limit of a stitched clip
-  double goal_tolerance = 0.1;  // stop once |achieved - goal| (task units) is below this
+  int max_frames = 1500;  // length limit of a stitched clip
+  StopRule stop = StopRule::kGoal;
+  double goal_tolerance = 0.1;  // kGoal: stop once |achieved - goal| (task units) is below this
   int min_segments = 1;
+  double rest_motion = 0.3;   // kRest: m, the object's largest distance from its start so far
+  double rest_speed = 0.1;    // kRest: m/s
+  double rest_time = 0.5;     // kRest: s
+  bool rest_on_floor = true;  // kRest: the rest counts only near the object's start height
   // Windows per batched denoiser call: SampleWindows splits larger batches into runs of this
   // many. On the CPU larger ones are slower per window (glibc maps every big temporary afresh:
   // docs/generator.md "Speed"); a GPU wants far more.

@@ -1,0 +1,28 @@
+# The motion generator sized for a workstation CPU (`dart generator train --config
+# configs/generator/cpu.yaml`, `dart generator ablate --config ...`, issue 16): the small network
+# of docs/generator.md, whose training fits the issue's 60-minute budget on the 2-core
+# development machine. configs/generator/default.yaml stays the GPU-sized profile. Keys not
+# given keep the defaults of options.h (default.yaml lists them all); docs/generator.md ("A
+# generator on a CPU") has the measurements behind these values.
+
+window:
+  history: 10
+  horizon: 40
+
+model:
+  architecture: dual
+  width: 64
+  heads: 4
+  global_layers: 2
+  local_layers: 2
+  flat_layers: 4
+
+train:
+  # 5,000 steps took 41 min on the 2-core machine without allocator settings (issue 16); 6,000
+  # steps with them (docs/generator.md "Speed") stay within the 60 minutes.
+  steps: 6000
+  batch: 16
+  lr: 0.001
+
+sample:
+  max_frames: 1500
