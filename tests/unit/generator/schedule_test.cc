@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "dart/core/config.h"
+#include "dart/generator/allocator.h"
 #include "dart/generator/generator.h"
 #include "dart/generator/options.h"
 #include "dart/motion/clip_io.h"
@@ -125,6 +128,20 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   ExpectError(
       [] { GeneratorOptions::FromConfig(Config::Parse("train: {lr_schedule: linear}", "t")); },
       {"lr_schedule"});
+}
+
+TEST(GeneratorAllocator, KeepsFreedMemoryInTheProcess) {
+  const std::string applied = TuneMallocForTensors();
+  std::printf("measured malloc settings applied: '%s'\n", applied.c_str());
+#if defined(__GLIBC__)
+  if (std::getenv("MALLOC_TRIM_THRESHOLD_") == nullptr) {
+    EXPECT_NE(applied.find("trim_threshold=1073741824"), std::string::npos) << applied;
+  }
+  if (std::getenv("MALLOC_TOP_PAD_") == nullptr) {
+    EXPECT_NE(applied.find("top_pad=268435456"), std::string::npos) << applied;
+  }
+#endif
+  EXPECT_EQ(TuneMallocForTensors(), applied);  // once per process
 }
 
 }  // namespace
