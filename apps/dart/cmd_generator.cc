@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -17,8 +19,11 @@
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/core/progress.h"
+#include "dart/fitness/fitness_options.h"
 #include "dart/generator/ablation.h"
+#include "dart/generator/allocator.h"
 #include "dart/generator/generator.h"
+#include "dart/generator_eval/protocol.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/robot/robot_model.h"
@@ -88,6 +93,7 @@ void AddTrain(CLI::App& group) {
   cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
   cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
   cmd->callback([a] {
+    generator::TuneMallocForTensors();  // before the first tensor
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
     const std::vector<motion::Clip> clips = ReadClips(a->clips);
     std::unique_ptr<generator::Generator> gen;
@@ -142,6 +148,7 @@ void AddAttention(CLI::App& group) {
   cmd->add_option("--clips", a->clips, "Clips whose windows are averaged over")->required();
   cmd->add_option("-o,--output", a->output, "Heatmap PNG")->required();
   cmd->callback([a] {
+    generator::TuneMallocForTensors();  // before the first tensor
     const generator::Generator gen = generator::Generator::Load(a->ckpt);
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(gen.task_name());
     Eigen::MatrixXd sum;
@@ -173,96 +180,202 @@ void AddAttention(CLI::App& group) {
   });
 }
 
+// The flags `ablate` and `evaluate` share: the goal sets and how the clips are judged.
+struct ProtocolFlags {
+  std::string task, output, tracker_config, fitness_config, model, clips;
+  std::vector<std::string> overrides;
+  int goals = 20, threads = 1;
+  uint64_t seed = 1;
+  std::optional<uint64_t> tune_seed;
+  bool no_physics = false, no_quality = false, no_seeds = false, json = false;
+};
+
+void AddProtocolFlags(CLI::App& cmd, ProtocolFlags& f) {
+  cmd.add_option("--task", f.task, "Task (with a box)")->required();
+  cmd.add_option("--goals", f.goals, "Novel goals (drawn from the task's seed range)")
+      ->capture_default_str()
+      ->check(Between(1, 100'000));
+  cmd.add_option("--seed", f.seed, "Seed of the reported goal set and its samples")
+      ->capture_default_str();
+  cmd.add_option("--tune-seed", f.tune_seed,
+                 "Seed of a second goal set (the one tuned on), evaluated beside it");
+  cmd.add_option("--tracker-config", f.tracker_config,
+                 "YAML with the wbc tracker's options (default: configs/trackers/wbc.yaml's)");
+  cmd.add_option("--fitness-config", f.fitness_config,
+                 "Fitness YAML (default configs/fitness/default.yaml)");
+  cmd.add_option("--threads", f.threads, "Threads for the rollouts and quality checks")
+      ->capture_default_str()
+      ->check(Between(1, 256));
+  cmd.add_flag("--no-physics", f.no_physics, "Kinematic metrics only (no MuJoCo rollouts)");
+  cmd.add_flag("--no-quality", f.no_quality, "Skip the kinematic quality checks");
+  cmd.add_flag("--no-seeds", f.no_seeds, "Do not evaluate the training clips themselves");
+  cmd.add_flag("--json", f.json, "Also print the protocol's JSON (it is always written)");
+  cmd.add_option("--model", f.model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
+}
+
+generator_eval::ProtocolOptions ToProtocolOptions(const ProtocolFlags& f) {
+  generator_eval::ProtocolOptions o;
+  o.goals = f.goals;
+  o.seed = f.seed;
+  o.tune_seed = f.tune_seed;
+  o.eval.physics = !f.no_physics;
+  o.eval.quality = !f.no_quality;
+  o.eval.tracker_config = f.tracker_config;
+  o.eval.fitness = fitness::FitnessOptions::Load(
+      f.fitness_config.empty() ? ConfigPath("fitness/default.yaml").string() : f.fitness_config);
+  o.eval.threads = f.threads;
+  o.evaluate_seeds = !f.no_seeds;
+  o.output = f.output;
+  return o;
+}
+
+// Progress on stderr, one line per stage and per finished variant on stdout.
+generator_eval::ProtocolObserver PrintingObserver(std::unique_ptr<Progress>& bar) {
+  generator_eval::ProtocolObserver obs;
+  obs.on_train_step = [&bar](const std::string& variant, int step, int steps) {
+    if (!bar) bar = std::make_unique<Progress>("train " + variant, steps);
+    bar->Set(step);
+    if (step == steps) {
+      bar->Done();
+      bar.reset();
+    }
+  };
+  obs.on_stage = [](const std::string& variant, const std::string& what) {
+    fmt::print("{}: {}\n", variant, what);
+    std::fflush(stdout);
+  };
+  obs.on_variant = [](const generator_eval::VariantResult& v) {
+    const generator_eval::EvalSummary& s = v.report.summary;
+    fmt::print("{}: G.Err {:.3f} m, success {:.2f}, H-o {:.2f} m{}\n", v.name,
+               s.kinematic.goal_error, s.kinematic.success, s.kinematic.hand_object,
+               s.has_physics ? fmt::format(", tracked to the end {:.2f}, G.Err in physics {:.3f} m",
+                                           s.tracked_share, s.physics_goal_error)
+                             : "");
+    std::fflush(stdout);
+  };
+  return obs;
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) Fail("cannot write {}", path.string());
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+void WriteReports(const generator_eval::ProtocolResult& result, const fs::path& dir,
+                  const std::string& stem, bool print_json) {
+  fs::create_directories(dir);
+  const nlohmann::json j = generator_eval::ProtocolJson(result);
+  WriteText(dir / (stem + ".md"), generator_eval::ProtocolMarkdown(result));
+  WriteText(dir / (stem + ".json"), j.dump(2) + "\n");
+  for (const generator_eval::VariantResult& v : result.variants) {
+    if (v.curve.empty()) continue;
+    const fs::path png = dir / fmt::format("curve_{}.png", v.name);
+    generator_eval::WriteCurvePng(
+        v, png,
+        fmt::format("{} on {} goals (seed {}): checkpoints along the training", v.name,
+                    result.options.goals, result.options.seed));
+    fmt::print("wrote {}\n", png.string());
+  }
+  if (print_json) fmt::print("{}\n", j.dump(2));
+  fmt::print("wrote {} and {}\n", (dir / (stem + ".md")).string(),
+             (dir / (stem + ".json")).string());
+}
+
 void AddAblate(CLI::App& group) {
   struct Args {
-    std::string clips, task, output, config, model;
-    std::vector<std::string> overrides;
-    int steps = -1, goals = 20;
-    uint64_t seed = 1;
+    ProtocolFlags f;
+    std::string config;
+    std::vector<std::string> variants;
+    int steps = -1, eval_every = 0;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = group.add_subcommand(
-      "ablate", "Table II: train dual, dual without unmasking and flat; score them on novel goals");
-  cmd->add_option("--clips", a->clips, "Training clips (the paper: the 4 base motions)")
+      "ablate",
+      "Table II: train dual, dual without unmasking and flat; score them on novel goals, "
+      "kinematically and in physics");
+  cmd->add_option("--clips", a->f.clips, "Training clips (the paper: the 4 base motions)")
       ->required();
-  cmd->add_option("--task", a->task, "Task (with a box)")->required();
-  cmd->add_option("-o,--output", a->output, "Folder: checkpoints, clips, ablation.md")->required();
+  cmd->add_option("-o,--output", a->f.output,
+                  "Folder: checkpoints, clips, ablation.md, ablation.json, curve PNG")
+      ->required();
   cmd->add_option("--config", a->config, "Generator YAML (default configs/generator/default.yaml)");
-  cmd->add_option("--set", a->overrides, "Override a key, e.g. --set train.steps=500")->take_all();
+  cmd->add_option("--set", a->f.overrides, "Override a key, e.g. --set train.steps=500")
+      ->take_all();
   cmd->add_option("--steps", a->steps, "Training steps of each variant")
       ->check(Between(0, 10'000'000));
-  cmd->add_option("--goals", a->goals, "Novel goals (drawn from the task's seed range)")
+  cmd->add_option("--variants", a->variants, "Variants to run (default: dual dual_no_unmask flat)")
+      ->delimiter(',');
+  cmd->add_option("--eval-every", a->eval_every,
+                  "Evaluate the dual variant every N training steps (the curve; 0: at the end)")
       ->capture_default_str()
-      ->check(Between(1, 100'000));
-  cmd->add_option("--seed", a->seed, "Seed of the goals and samples")->capture_default_str();
-  cmd->add_option("--model", a->model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
+      ->check(Between(0, 10'000'000));
+  AddProtocolFlags(*cmd, a->f);
   cmd->callback([a] {
-    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    generator::TuneMallocForTensors();  // before the first tensor
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->f.task);
     if (!task->has_box()) Fail("--task {}: the ablation metrics need a box task", task->name());
-    const std::vector<motion::Clip> clips = ReadClips(a->clips);
+    const std::vector<motion::Clip> clips = ReadClips(a->f.clips);
     const robot::RobotModel robot =
-        a->model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->model);
-    generator::GeneratorOptions base = ReadOptions(a->config, a->overrides);
+        a->f.model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->f.model);
+    generator::GeneratorOptions base = ReadOptions(a->config, a->f.overrides);
     if (a->steps >= 0) base.train.steps = a->steps;
-    std::mt19937_64 rng(a->seed);
-    std::vector<Eigen::VectorXd> goals;
-    for (int i = 0; i < a->goals; ++i) goals.push_back(task->SampleSeedGoal(rng));
-    fs::create_directories(a->output);
-    struct Variant {
-      std::string name;
-      generator::GeneratorOptions options;
-    };
-    std::vector<Variant> variants = {{"dual", base}, {"dual_no_unmask", base}, {"flat", base}};
-    variants[0].options.model.architecture = generator::Architecture::kDual;
-    variants[1].options.model.architecture = generator::Architecture::kDual;
-    variants[1].options.diffusion.unmask_prob = 0.0;
-    variants[2].options.model.architecture = generator::Architecture::kFlat;
-    std::string table =
-        "| Variant | G.Err (m) | Succ. | Strt. | Path (m) | H-o (m) | final loss |\n"
-        "|---|---|---|---|---|---|---|\n";
-    for (const Variant& v : variants) {
-      generator::Generator gen(v.options,
-                               motion::FrameFeatures::FromJointTable(robot.joints(), true), *task);
-      Progress progress("train " + v.name, v.options.train.steps);
-      const generator::TrainReport report =
-          gen.Train(clips, *task, [&](int, double) { progress.Tick(); });
-      progress.Done();
-      gen.Save(fs::path(a->output) / (v.name + ".pt"));
-      std::vector<generator::ClipMetrics> metrics;
-      const fs::path dir = fs::path(a->output) / v.name;
-      fs::create_directories(dir);
-      std::vector<motion::Clip> starts;
-      std::vector<uint64_t> seeds;
-      for (size_t i = 0; i < goals.size(); ++i) {
-        starts.push_back(gen.start_frames()[i % gen.start_frames().size()]);
-        seeds.push_back(a->seed + i);
-      }
-      std::vector<motion::Clip> generated = gen.GenerateBatch(*task, goals, starts, seeds);
-      for (size_t i = 0; i < goals.size(); ++i) {
-        motion::Clip& clip = generated[i];
-        motion::ComputeForwardKinematics(robot.model(), clip);
-        motion::WriteClipNpz(clip, dir / fmt::format("goal_{:02d}.npz", i));
-        metrics.push_back(generator::ScoreGeneratedClip(*task, goals[i], clip));
-      }
-      const generator::MetricsSummary s = generator::Summarise(metrics);
-      const std::string row = fmt::format(
-          "| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.4g} |\n", v.name, s.goal_error,
-          s.success, s.straightness, s.path_length, s.hand_object, report.last_loss);
-      fmt::print("{}", row);
-      table += row;
+    generator_eval::ProtocolOptions options = ToProtocolOptions(a->f);
+    if (!a->variants.empty()) options.variants = a->variants;
+    options.eval_every = a->eval_every;
+    std::unique_ptr<Progress> bar;
+    const generator_eval::ProtocolResult result =
+        generator_eval::RunProtocol(clips, *task, robot, base, options, PrintingObserver(bar));
+    WriteReports(result, a->f.output, "ablation", a->f.json);
+  });
+}
+
+void AddEvaluate(CLI::App& group) {
+  struct Args {
+    ProtocolFlags f;
+    std::string ckpt, name;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = group.add_subcommand(
+      "evaluate",
+      "The Table II protocol on a trained checkpoint: novel goals, kinematic and in physics");
+  cmd->add_option("--ckpt", a->ckpt, "Generator checkpoint (dart generator train or ablate)")
+      ->required();
+  cmd->add_option("--clips", a->f.clips, "The seed clips, evaluated beside it (optional)");
+  cmd->add_option("-o,--output", a->f.output, "Folder: clips, evaluation.md, evaluation.json")
+      ->required();
+  cmd->add_option("--name", a->name, "Row name (default: the checkpoint's file name)");
+  cmd->add_option("--set", a->f.overrides,
+                  "Override a sampling key of the checkpoint, e.g. --set sample.max_frames=600")
+      ->take_all();
+  AddProtocolFlags(*cmd, a->f);
+  cmd->callback([a] {
+    generator::TuneMallocForTensors();  // before the first tensor
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->f.task);
+    const robot::RobotModel robot =
+        a->f.model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->f.model);
+    generator::Generator gen = generator::Generator::Load(a->ckpt);
+    if (gen.task_name() != task->name()) {
+      Fail("--ckpt {} was trained for task {}, not {}", a->ckpt, gen.task_name(), task->name());
     }
-    std::string md = fmt::format(
-        "# Generator ablation (paper Table II protocol)\n\ntask {}, {} training clip(s), {} "
-        "novel goals from the seed range (seed {}), {} training steps per variant; metrics on "
-        "the kinematic clips, success within 0.2 m.\n\n",
-        task->name(), clips.size(), goals.size(), a->seed, base.train.steps);
-    md += table;
-    const fs::path md_path = fs::path(a->output) / "ablation.md";
-    std::FILE* f = std::fopen(md_path.c_str(), "w");
-    if (f == nullptr) Fail("cannot write {}", md_path.string());
-    std::fputs(md.c_str(), f);
-    std::fclose(f);
-    fmt::print("wrote {}\n", md_path.string());
+    if (!a->f.overrides.empty()) {
+      Config cfg = Config::Parse(gen.options().ToYaml(), a->ckpt + " (options)");
+      for (const auto& o : a->f.overrides) {
+        if (o.rfind("sample.", 0) != 0) {
+          Fail("--set {}: only sample.* keys can change on a trained checkpoint", o);
+        }
+        cfg.ApplyOverride(o);
+      }
+      gen.SetSampleOptions(generator::GeneratorOptions::FromConfig(cfg).sample);
+    }
+    std::vector<motion::Clip> seeds;
+    if (!a->f.clips.empty()) seeds = ReadClips(a->f.clips);
+    const std::string name = a->name.empty() ? fs::path(a->ckpt).stem().string() : a->name;
+    std::unique_ptr<Progress> bar;
+    const generator_eval::ProtocolResult result = generator_eval::EvaluateTrained(
+        gen, name, seeds, *task, robot, ToProtocolOptions(a->f), PrintingObserver(bar));
+    WriteReports(result, a->f.output, "evaluation", a->f.json);
   });
 }
 
@@ -299,6 +412,7 @@ void AddGenerate(CLI::App& app) {
   cmd->add_option("--model", a->model,
                   "Robot MJCF for the body poses (default configs/robots/g1_29dof.xml)");
   cmd->callback([a] {
+    generator::TuneMallocForTensors();  // before the first tensor
     const robot::RobotModel robot =
         a->model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->model);
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
@@ -350,10 +464,12 @@ void AddGenerate(CLI::App& app) {
 }  // namespace
 
 void AddGeneratorCommands(CLI::App& app) {
-  auto* group = app.add_subcommand("generator", "The motion generator: train, ablate, attention");
+  auto* group =
+      app.add_subcommand("generator", "The motion generator: train, ablate, evaluate, attention");
   group->require_subcommand(1);
   AddTrain(*group);
   AddAblate(*group);
+  AddEvaluate(*group);
   AddAttention(*group);
   AddGenerate(app);
 }

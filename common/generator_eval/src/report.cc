@@ -77,10 +77,14 @@ std::string ProtocolMarkdown(const ProtocolResult& r) {
   md +=
       "| Variant | G.Err (m) | Succ. | Strt. | Path (m) | H-o (m) | clip (s) | final loss | "
       "train (min) |\n|---|---|---|---|---|---|---|---|---|\n";
-  if (r.seeds) md += KinematicRow("seeds (their own goals)", r.seeds->summary, " | | |");
+  if (r.seeds) md += KinematicRow("seeds (their own goals)", r.seeds->summary, " | |");
   for (const VariantResult& v : r.variants) {
+    // A checkpoint trained elsewhere (EvaluateTrained) has no training numbers here.
+    const bool trained = v.train_s > 0.0;
     md += KinematicRow(v.name, v.report.summary,
-                       fmt::format(" {:.4g} | {:.1f} |", v.train.last_loss, v.train_s / 60.0));
+                       trained
+                           ? fmt::format(" {:.4g} | {:.1f} |", v.train.last_loss, v.train_s / 60.0)
+                           : std::string(" - | - |"));
   }
   for (const PaperRow& p : PaperTableII()) {
     md += fmt::format("| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | | | |\n", p.label,
@@ -167,7 +171,8 @@ std::string ProtocolMarkdown(const ProtocolResult& r) {
       "\n## Time (s)\n\n| Variant | training | sampling | physics | quality "
       "|\n|---|---|---|---|---|\n";
   for (const VariantResult& v : r.variants) {
-    md += fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} |\n", v.name, v.train_s,
+    md += fmt::format("| {} | {} | {:.0f} | {:.0f} | {:.0f} |\n", v.name,
+                      v.train_s > 0.0 ? fmt::format("{:.0f}", v.train_s) : std::string("-"),
                       v.report.summary.sample_s, v.report.summary.physics_s,
                       v.report.summary.quality_s);
   }

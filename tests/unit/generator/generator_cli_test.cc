@@ -104,9 +104,26 @@ TEST(GeneratorCli, TrainGenerateAttention) {
   for (const char* v : {"dual", "dual_no_unmask", "flat"}) {
     EXPECT_TRUE(fs::exists(dir / "abl" / (std::string(v) + ".pt"))) << v;
     EXPECT_TRUE(fs::exists(dir / "abl" / v / "goal_01.npz")) << v;
-    EXPECT_NE(r.output.find(std::string("| ") + v + " |"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(std::string(v) + ": G.Err "), std::string::npos) << r.output;
   }
-  EXPECT_TRUE(fs::exists(dir / "abl" / "ablation.md"));
+  for (const char* f : {"ablation.md", "ablation.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "abl" / f)) << f;
+  }
+  // A trained checkpoint through the same evaluation, kinematic only; a training key cannot
+  // change on a trained checkpoint.
+  r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
+               " --task pick_place -o " + (dir / "ev").string() +
+               " --goals 2 --no-physics --no-quality --set sample.max_frames=13",
+           dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("dual: G.Err "), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "ev" / "evaluation.md"));
+  EXPECT_TRUE(fs::exists(dir / "ev" / "dual" / "goal_01.npz"));
+  r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
+               " --task pick_place -o " + (dir / "ev").string() + " --set train.lr=0.1",
+           dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("only sample.* keys"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
 

@@ -174,6 +174,10 @@ TEST(GeneratorProtocol, ATinyRunEndToEnd) {
   EXPECT_FALSE(e.variants[0].report.summary.has_physics);
   EXPECT_NEAR(e.variants[0].report.summary.kinematic.goal_error,
               r.variants[0].report.summary.kinematic.goal_error, 1e-9);
+  // Trained elsewhere: no loss or training time of its own in the table.
+  const std::string emd = ProtocolMarkdown(e);
+  EXPECT_NE(emd.find("| dual_again |"), std::string::npos) << emd;
+  EXPECT_NE(emd.find(" - | - |"), std::string::npos) << emd;
 
   const std::string md = ProtocolMarkdown(r);
   for (const char* s :
