@@ -13,6 +13,7 @@
 
 #include "dart/core/error.h"
 #include "dart/motion/mirror.h"
+#include "dart/motion/smooth.h"
 #include "dit.h"
 
 namespace dart::generator {
@@ -690,6 +691,10 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
   }
   for (size_t b = 0; b < n; ++b) {
     motion::Clip& out = outs[b];
+    if (m.options.sample.smooth_sigma > 0.0) {
+      out = motion::SmoothClip(out, m.options.sample.smooth_sigma);
+      out.metadata["generator_smooth_sigma"] = fmt::format("{}", m.options.sample.smooth_sigma);
+    }
     out.metadata["task"] = m.task;
     std::string g;
     for (int i = 0; i < goals[b].size(); ++i) g += fmt::format("{}{}", i ? "," : "", goals[b](i));

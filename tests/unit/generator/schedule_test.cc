@@ -114,13 +114,14 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
       "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
-      "rest_on_floor: false}",
+      "rest_on_floor: false, smooth_sigma: 2.5}",
       "t"));
   EXPECT_EQ(o.train.lr_schedule, LrSchedule::kCosine);
   EXPECT_EQ(o.train.warmup_steps, 7);
   EXPECT_TRUE(o.train.mirror);
   EXPECT_EQ(o.sample.stop, StopRule::kRest);
   EXPECT_FALSE(o.sample.rest_on_floor);
+  EXPECT_DOUBLE_EQ(o.sample.smooth_sigma, 2.5);
   const GeneratorOptions back = GeneratorOptions::FromConfig(Config::Parse(o.ToYaml(), "yaml"));
   EXPECT_EQ(back.ToYaml(), o.ToYaml());
   ExpectError([] { GeneratorOptions::FromConfig(Config::Parse("sample: {stop: never}", "t")); },

@@ -78,6 +78,8 @@ struct SampleOptions {
   double rest_speed = 0.1;    // kRest: m/s
   double rest_time = 0.5;     // kRest: s
   bool rest_on_floor = true;  // kRest: the rest counts only near the object's start height
+  // Gaussian low-pass filter of the finished clip (frames; 0: none), dart/motion/smooth.h.
+  double smooth_sigma = 0.0;
   // Windows per batched denoiser call: SampleWindows splits larger batches into runs of this
   // many. On the CPU larger ones are slower per window (glibc maps every big temporary afresh:
   // docs/generator.md "Speed"); a GPU wants far more.
