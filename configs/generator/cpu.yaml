@@ -18,8 +18,10 @@ model:
   flat_layers: 4
 
 train:
-  # 5,000 steps took 41 min on the 2-core machine without allocator settings (issue 16); 6,000
-  # steps with them (docs/generator.md "Speed") stay within the 60 minutes.
+  # An estimate, not yet a measured whole run: 5,000 steps took 41 min on the idle 2-core
+  # machine without allocator settings (issue 16), and the settings the generator commands now
+  # apply cut a 100-step run by 18 % there (30.3 -> 24.9 s), so 6,000 steps come to about 40
+  # min. Contended by two other builds, 500 steps took 346-448 s (docs/generator.md).
   steps: 6000
   batch: 16
   lr: 0.001
