@@ -28,3 +28,6 @@ train:
 
 sample:
   max_frames: 1500
+  # A Gaussian low-pass filter of the finished clip (frames): on a 500-step generator it
+  # lengthened the time the wbc tracker follows a clip 3.5x (0.60 -> 2.09 s, docs/generator.md).
+  smooth_sigma: 3

@@ -111,6 +111,7 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
       Config::Load(std::string(DART_SOURCE_DIR) + "/configs/generator/cpu.yaml"));
   EXPECT_EQ(cpu.model.width, 64);
   EXPECT_GT(cpu.train.steps, 0);
+  EXPECT_DOUBLE_EQ(cpu.sample.smooth_sigma, 3.0);
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
       "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
