@@ -182,7 +182,8 @@ void AddAttention(CLI::App& group) {
 
 // The flags `ablate` and `evaluate` share: the goal sets and how the clips are judged.
 struct ProtocolFlags {
-  std::string task, output, tracker_config, fitness_config, model, clips;
+  std::string task, output, tracker_config, fitness_config, model, clips, span_clips;
+  std::string goal_set = generator_eval::GoalSets().front().name;
   std::vector<std::string> overrides;
   int goals = 20, threads = 1;
   uint64_t seed = 1;
@@ -192,9 +193,19 @@ struct ProtocolFlags {
 
 void AddProtocolFlags(CLI::App& cmd, ProtocolFlags& f) {
   cmd.add_option("--task", f.task, "Task (with a box)")->required();
-  cmd.add_option("--goals", f.goals, "Novel goals (drawn from the task's seed range)")
+  cmd.add_option("--goals", f.goals, "Novel goals (drawn from the --goal-set region)")
       ->capture_default_str()
       ->check(Between(1, 100'000));
+  std::string sets;
+  for (const generator_eval::GoalSetEntry& e : generator_eval::GoalSets()) {
+    sets += fmt::format("{}{}: {}", sets.empty() ? "" : "; ", e.name, e.description);
+  }
+  cmd.add_option("--goal-set", f.goal_set, "Where the novel goals lie (" + sets + ")")
+      ->capture_default_str()
+      ->check(CLI::IsMember(generator_eval::GoalSetNames()));
+  cmd.add_option("--span-clips", f.span_clips,
+                 "Clips whose goals span the seed_span goal set (default: --clips; e.g. the "
+                 "kinematic seeds when the clips are their rollouts)");
   cmd.add_option("--seed", f.seed, "Seed of the reported goal set and its samples")
       ->capture_default_str();
   cmd.add_option("--tune-seed", f.tune_seed,
@@ -213,9 +224,12 @@ void AddProtocolFlags(CLI::App& cmd, ProtocolFlags& f) {
   cmd.add_option("--model", f.model, "Robot MJCF (default configs/robots/g1_29dof.xml)");
 }
 
-generator_eval::ProtocolOptions ToProtocolOptions(const ProtocolFlags& f) {
+generator_eval::ProtocolOptions ToProtocolOptions(const ProtocolFlags& f, const tasks::Task& task) {
   generator_eval::ProtocolOptions o;
+  if (!f.span_clips.empty())
+    o.span_goals = generator_eval::SeedGoals(task, ReadClips(f.span_clips));
   o.goals = f.goals;
+  o.goal_set = generator_eval::GoalSetFromName(f.goal_set);
   o.seed = f.seed;
   o.tune_seed = f.tune_seed;
   o.eval.physics = !f.no_physics;
@@ -321,8 +335,9 @@ void AddAblate(CLI::App& group) {
         a->f.model.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(a->f.model);
     generator::GeneratorOptions base = ReadOptions(a->config, a->f.overrides);
     if (a->steps >= 0) base.train.steps = a->steps;
-    generator_eval::ProtocolOptions options = ToProtocolOptions(a->f);
+    generator_eval::ProtocolOptions options = ToProtocolOptions(a->f, *task);
     if (!a->variants.empty()) options.variants = a->variants;
+
     options.eval_every = a->eval_every;
     std::unique_ptr<Progress> bar;
     const generator_eval::ProtocolResult result =
@@ -342,7 +357,9 @@ void AddEvaluate(CLI::App& group) {
       "The Table II protocol on a trained checkpoint: novel goals, kinematic and in physics");
   cmd->add_option("--ckpt", a->ckpt, "Generator checkpoint (dart generator train or ablate)")
       ->required();
-  cmd->add_option("--clips", a->f.clips, "The seed clips, evaluated beside it (optional)");
+  cmd->add_option("--clips", a->f.clips,
+                  "The seed clips: evaluated beside it, and their goals span the default goal "
+                  "set (needed unless --goal-set seed_range)");
   cmd->add_option("-o,--output", a->f.output, "Folder: clips, evaluation.md, evaluation.json")
       ->required();
   cmd->add_option("--name", a->name, "Row name (default: the checkpoint's file name)");
@@ -374,7 +391,7 @@ void AddEvaluate(CLI::App& group) {
     const std::string name = a->name.empty() ? fs::path(a->ckpt).stem().string() : a->name;
     std::unique_ptr<Progress> bar;
     const generator_eval::ProtocolResult result = generator_eval::EvaluateTrained(
-        gen, name, seeds, *task, robot, ToProtocolOptions(a->f), PrintingObserver(bar));
+        gen, name, seeds, *task, robot, ToProtocolOptions(a->f, *task), PrintingObserver(bar));
     WriteReports(result, a->f.output, "evaluation", a->f.json);
   });
 }

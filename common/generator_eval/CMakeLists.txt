@@ -6,7 +6,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 dart_library(generator_eval
-  SOURCES src/variants.cc src/quality.cc src/evaluate.cc src/protocol.cc src/report.cc
+  SOURCES src/variants.cc src/goals.cc src/quality.cc src/evaluate.cc src/protocol.cc src/report.cc
   DEPS dart::core dart::robot dart::motion dart::tasks dart::generator dart::tracking
        dart::fitness dart::seeds Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS dart::feasibility opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt)

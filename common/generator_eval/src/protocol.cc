@@ -45,8 +45,12 @@ ProtocolResult RunProtocol(const std::vector<motion::Clip>& clips, const tasks::
   result.training_clips = static_cast<int>(clips.size());
   result.base = base;
   result.options = options;
-  result.goals = ProtocolGoals(task, options.goals, options.seed);
-  if (options.tune_seed) result.tune_goals = ProtocolGoals(task, options.goals, *options.tune_seed);
+  result.region = MakeGoalRegion(task, options.goal_set,
+                                 options.span_goals ? *options.span_goals : SeedGoals(task, clips));
+  result.goals = ProtocolGoals(task, result.region, options.goals, options.seed);
+  if (options.tune_seed) {
+    result.tune_goals = ProtocolGoals(task, result.region, options.goals, *options.tune_seed);
+  }
   const auto stage = [&](const std::string& variant, const std::string& what) {
     if (observer.on_stage) observer.on_stage(variant, what);
   };
@@ -128,8 +132,17 @@ ProtocolResult EvaluateTrained(const generator::Generator& gen, const std::strin
   result.options = options;
   result.options.variants = {name};
   result.options.eval_every = 0;
-  result.goals = ProtocolGoals(task, options.goals, options.seed);
-  if (options.tune_seed) result.tune_goals = ProtocolGoals(task, options.goals, *options.tune_seed);
+  if (options.goal_set == GoalSet::kSeedSpan && seeds.empty() && !options.span_goals) {
+    Fail(
+        "generator protocol: the goal set seed_span is the region the seed clips span; give the "
+        "seed clips (dart generator evaluate --clips) or use the goal set seed_range");
+  }
+  result.region = MakeGoalRegion(task, options.goal_set,
+                                 options.span_goals ? *options.span_goals : SeedGoals(task, seeds));
+  result.goals = ProtocolGoals(task, result.region, options.goals, options.seed);
+  if (options.tune_seed) {
+    result.tune_goals = ProtocolGoals(task, result.region, options.goals, *options.tune_seed);
+  }
   if (!seeds.empty() && options.evaluate_seeds) {
     stage("seeds", "evaluating the seed clips");
     result.seeds = EvaluateClips(seeds, task, robot, options.eval);

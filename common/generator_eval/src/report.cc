@@ -62,11 +62,11 @@ std::string ProtocolMarkdown(const ProtocolResult& r) {
   const ProtocolOptions& o = r.options;
   std::string md = "# Generator protocol (the paper's Table II, kinematic and in physics)\n\n";
   md += fmt::format(
-      "Task {}, {} training clip(s); {} novel goals from the task's seed range (goal seed {}{}); "
+      "Task {}, {} training clip(s); {} novel goals from {} (goal set {}, goal seed {}{}); "
       "clip i sampled with seed {} + i from the training clips' start frames in turn. Training: "
       "{} steps per variant, batch {}, lr {}, width {}, {} + {} layers (flat {}), window h {} + "
       "H {}. Success within {} m. Physics: tracker {}{}, tau_f {}.\n\n",
-      r.task, r.training_clips, o.goals, o.seed,
+      r.task, r.training_clips, o.goals, r.region.Describe(), GoalSetName(r.region.set), o.seed,
       o.tune_seed ? fmt::format("; tuning set: goal seed {}", *o.tune_seed) : "", o.seed,
       b.train.steps, b.train.batch, b.train.lr, b.model.width, b.model.global_layers,
       b.model.local_layers, b.model.flat_layers, b.history, b.horizon, o.eval.success_radius,
@@ -186,6 +186,7 @@ nlohmann::json ProtocolJson(const ProtocolResult& r) {
   j["options_yaml"] = r.base.ToYaml();
   j["goals"] = r.options.goals;
   j["seed"] = r.options.seed;
+  j["goal_region"] = r.region.ToJson();
   if (r.options.tune_seed) j["tune_seed"] = *r.options.tune_seed;
   j["eval_every"] = r.options.eval_every;
   j["tracker"] = r.options.eval.tracker;

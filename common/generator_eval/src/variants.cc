@@ -1,6 +1,4 @@
-// The Table II variants, the paper's rows and the novel goals.
-#include <random>
-
+// The Table II variants and the paper's rows.
 #include "dart/core/error.h"
 #include "dart/generator_eval/protocol.h"
 
@@ -37,15 +35,6 @@ const std::vector<PaperRow>& PaperTableII() {
       {"flat", "single-branch (paper)", 0.316, 0.25, 0.34, 13.96, 0.42},
   };
   return rows;
-}
-
-std::vector<Eigen::VectorXd> ProtocolGoals(const tasks::Task& task, int count, uint64_t seed) {
-  if (count < 1) Fail("generator protocol: need at least one goal, got {}", count);
-  std::mt19937_64 rng(seed);
-  std::vector<Eigen::VectorXd> goals;
-  goals.reserve(static_cast<size_t>(count));
-  for (int i = 0; i < count; ++i) goals.push_back(task.SampleSeedGoal(rng));
-  return goals;
 }
 
 }  // namespace dart::generator_eval

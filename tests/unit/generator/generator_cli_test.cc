@@ -33,6 +33,13 @@ Result Dart(const std::string& args, const fs::path& dir) {
   return r;
 }
 
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 TEST(GeneratorCli, TrainGenerateAttention) {
   const fs::path dir =
       fs::temp_directory_path() / ("dart_generator_cli_" + std::to_string(getpid()));
@@ -109,16 +116,35 @@ TEST(GeneratorCli, TrainGenerateAttention) {
   for (const char* f : {"ablation.md", "ablation.json"}) {
     EXPECT_TRUE(fs::exists(dir / "abl" / f)) << f;
   }
-  // A trained checkpoint through the same evaluation, kinematic only; a training key cannot
-  // change on a trained checkpoint.
+  EXPECT_NE(ReadText(dir / "abl" / "ablation.md").find("(goal set seed_span, goal seed 1)"),
+            std::string::npos);
+  // A trained checkpoint through the same evaluation, kinematic only, on the whole seed range
+  // (the default goal set, the seeds' span, needs the seed clips); a training key cannot change
+  // on a trained checkpoint.
   r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
                " --task pick_place -o " + (dir / "ev").string() +
-               " --goals 2 --no-physics --no-quality --set sample.max_frames=13",
+               " --goals 2 --goal-set seed_range --no-physics --no-quality "
+               "--set sample.max_frames=13",
            dir);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("dual: G.Err "), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir / "ev" / "evaluation.md"));
+  EXPECT_NE(ReadText(dir / "ev" / "evaluation.md").find("goal set seed_range"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "ev" / "dual" / "goal_01.npz"));
+  r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
+               " --task pick_place -o " + (dir / "ev2").string() + " --goals 2 --no-physics",
+           dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("the goal set seed_span is the region the seed clips span"),
+            std::string::npos)
+      << r.output;
+  r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
+               " --task pick_place -o " + (dir / "ev2").string() + " --span-clips " + demo +
+               " --goals 2 --no-physics --no-quality --set sample.max_frames=13",
+           dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(ReadText(dir / "ev2" / "evaluation.md").find("(1 seed goal) (goal set seed_span"),
+            std::string::npos);
   r = Dart("generator evaluate --ckpt " + (dir / "abl" / "dual.pt").string() +
                " --task pick_place -o " + (dir / "ev").string() + " --set train.lr=0.1",
            dir);

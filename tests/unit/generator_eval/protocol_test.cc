@@ -50,7 +50,7 @@ generator::GeneratorOptions Tiny() {
   return o;
 }
 
-TEST(GeneratorProtocol, VariantsGoalsAndThePaperRows) {
+TEST(GeneratorProtocol, VariantsAndThePaperRows) {
   const generator::GeneratorOptions base = Tiny();
   EXPECT_EQ(VariantNames(), (std::vector<std::string>{"dual", "dual_no_unmask", "flat"}));
   EXPECT_EQ(VariantOptions("dual", base).model.architecture, generator::Architecture::kDual);
@@ -58,18 +58,6 @@ TEST(GeneratorProtocol, VariantsGoalsAndThePaperRows) {
   EXPECT_DOUBLE_EQ(VariantOptions("dual_no_unmask", base).diffusion.unmask_prob, 0.0);
   EXPECT_EQ(VariantOptions("flat", base).model.architecture, generator::Architecture::kFlat);
   ExpectError([&] { VariantOptions("dual_no_umask", base); }, {"did you mean 'dual_no_unmask'"});
-
-  const auto a = ProtocolGoals(*F().task, 20, 1), b = ProtocolGoals(*F().task, 20, 1);
-  const auto c = ProtocolGoals(*F().task, 20, 2);
-  ASSERT_EQ(a.size(), 20u);
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i], b[i]);
-    EXPECT_TRUE(F().task->spec().seed.Contains(a[i]));
-    EXPECT_GE(a[i].norm(), 1.0 - 1e-9);  // pick_place: 1-2 m from the origin
-    EXPECT_LE(a[i].norm(), 2.0 + 1e-9);
-  }
-  EXPECT_NE(a[0], c[0]);
-  ExpectError([&] { ProtocolGoals(*F().task, 0, 1); }, {"at least one goal"});
 
   ASSERT_EQ(PaperTableII().size(), 3u);
   EXPECT_DOUBLE_EQ(PaperTableII()[0].goal_error, 0.115);
@@ -122,7 +110,14 @@ TEST(GeneratorProtocol, ATinyRunEndToEnd) {
   ASSERT_EQ(r.variants.size(), 3u);
   ASSERT_TRUE(r.seeds);
   EXPECT_EQ(r.seeds->results.size(), 2u);
-  EXPECT_EQ(r.goals, ProtocolGoals(*F().task, 2, 3));
+  // The default goal set: the span of the training clips' own goals.
+  EXPECT_EQ(r.region.set, GoalSet::kSeedSpan);
+  EXPECT_EQ(r.region.seed_goals, 2);
+  EXPECT_EQ(r.goals,
+            ProtocolGoals(
+                *F().task,
+                MakeGoalRegion(*F().task, GoalSet::kSeedSpan, SeedGoals(*F().task, clips)), 2, 3));
+  for (const Eigen::VectorXd& g : r.goals) EXPECT_TRUE(r.region.Contains(g));
   for (const VariantResult& v : r.variants) {
     EXPECT_EQ(v.steps, 10);
     EXPECT_GT(v.train_s, 0.0);
@@ -168,9 +163,17 @@ TEST(GeneratorProtocol, ATinyRunEndToEnd) {
   again.tune_seed.reset();
   again.output.clear();
   again.eval.physics = false;
-  const ProtocolResult e = EvaluateTrained(dual, "dual_again", {}, *F().task, F().robot, again);
+  again.evaluate_seeds = false;  // the seeds only define the goal set
+  ExpectError([&] { EvaluateTrained(dual, "x", {}, *F().task, F().robot, again); },
+              {"seed_span", "--clips", "seed_range"});
+  const ProtocolResult e = EvaluateTrained(dual, "dual_again", clips, *F().task, F().robot, again);
   ASSERT_EQ(e.variants.size(), 1u);
   EXPECT_FALSE(e.seeds);
+  EXPECT_EQ(e.goals, r.goals);
+  // Or the goals that span the region given directly (ablate/evaluate --span-clips).
+  again.span_goals = SeedGoals(*F().task, clips);
+  again.goals = 1;
+  EXPECT_EQ(EvaluateTrained(dual, "x", {}, *F().task, F().robot, again).goals[0], r.goals[0]);
   EXPECT_FALSE(e.variants[0].report.summary.has_physics);
   EXPECT_NEAR(e.variants[0].report.summary.kinematic.goal_error,
               r.variants[0].report.summary.kinematic.goal_error, 1e-9);
@@ -183,7 +186,7 @@ TEST(GeneratorProtocol, ATinyRunEndToEnd) {
   for (const char* s :
        {"| dual |", "| dual_no_unmask |", "| flat |", "dual-branch (paper) | 0.115",
         "single-branch (paper) | 0.316", "In physics", "Kinematic quality", "| seeds |",
-        "Tuning goal set (goal seed 4)", "Along the training (dual)"}) {
+        "Tuning goal set (goal seed 4)", "Along the training (dual)", "goal set seed_span"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }
   const nlohmann::json j = ProtocolJson(r);

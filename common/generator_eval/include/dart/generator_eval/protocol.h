@@ -1,9 +1,9 @@
 // The paper's Table II protocol, kinematic and in physics (docs/generator.md, "The Table II
 // protocol"): train each generator variant on the same clips with the same options, sample one
-// clip per novel goal (drawn from the task's seed range), score the kinematic clips (G.Err,
-// success, straightness, path, H-o: dart/generator/ablation.h), track every clip with the default
-// tracker in MuJoCo (tracked to the end, the goal reached in physics, fitness), and measure the
-// clips' kinematic quality beside the seeds' (quality.h). Checkpoints along the training of a
+// clip per novel goal (drawn from the region the seeds span: goals.h), score the kinematic clips
+// (G.Err, success, straightness, path, H-o: dart/generator/ablation.h), track every clip with the
+// default tracker in MuJoCo (tracked to the end, the goal reached in physics, fitness), and measure
+// the clips' kinematic quality beside the seeds' (quality.h). Checkpoints along the training of a
 // variant give the curve of G.Err, success and tracked share against training time.
 // `dart generator ablate` and `dart generator evaluate` front it.
 //
@@ -25,6 +25,7 @@
 #include "dart/generator/ablation.h"
 #include "dart/generator/generator.h"
 #include "dart/generator/options.h"
+#include "dart/generator_eval/goals.h"
 #include "dart/generator_eval/quality.h"
 #include "dart/motion/clip.h"
 #include "dart/robot/robot_model.h"
@@ -49,10 +50,6 @@ struct PaperRow {
   double goal_error, success, straightness, path_length, hand_object;
 };
 const std::vector<PaperRow>& PaperTableII();
-
-// The novel goals: `count` goals drawn from the task's seed range (Task::SampleSeedGoal) with
-// std::mt19937_64(seed).
-std::vector<Eigen::VectorXd> ProtocolGoals(const tasks::Task& task, int count, uint64_t seed);
 
 // ---- Evaluating one generator on a goal set --------------------------------------------------
 
@@ -137,6 +134,10 @@ EvalSet EvaluateClips(const std::vector<motion::Clip>& clips, const tasks::Task&
 struct ProtocolOptions {
   std::vector<std::string> variants = VariantNames();
   int goals = 20;
+  GoalSet goal_set = GoalSet::kSeedSpan;  // where the goals are drawn from (goals.h)
+  // seed_span: the goals that span it (RunProtocol's default: the training clips' own, which for
+  // physics rollouts differ from the kinematic seeds'; EvaluateTrained's: the seed clips').
+  std::optional<std::vector<Eigen::VectorXd>> span_goals;
   uint64_t seed = 2;                  // the goal set reported
   std::optional<uint64_t> tune_seed;  // a second goal set (the one tuned on), also evaluated
   int eval_every = 0;                 // steps between checkpoint evaluations (0: at the end only)
@@ -169,6 +170,7 @@ struct ProtocolResult {
   int training_clips = 0;
   generator::GeneratorOptions base;
   ProtocolOptions options;
+  GoalRegion region;  // where goals and tune_goals were drawn from
   std::vector<Eigen::VectorXd> goals, tune_goals;
   std::optional<EvalSet> seeds;  // the training clips themselves
   std::vector<VariantResult> variants;
@@ -188,8 +190,9 @@ ProtocolResult RunProtocol(const std::vector<motion::Clip>& clips, const tasks::
                            const ProtocolOptions& options, const ProtocolObserver& observer = {});
 
 // A generator trained elsewhere through the same evaluation (the sampler options as the generator
-// has them): one variant row named `name`; the seeds' rows when `seeds` is not empty. The
-// options' variants, eval_every and output are not used.
+// has them): one variant row named `name`; the seeds' rows when `seeds` is not empty (and
+// evaluate_seeds). The seed_span goal set needs `seeds` (their goals define it). The options'
+// variants, eval_every and output are not used.
 ProtocolResult EvaluateTrained(const generator::Generator& gen, const std::string& name,
                                const std::vector<motion::Clip>& seeds, const tasks::Task& task,
                                const robot::RobotModel& robot, const ProtocolOptions& options,
