@@ -466,6 +466,7 @@ void AddGenerate(CLI::App& app) {
           gen.GenerateBatch(*task, goals, batch_starts, seeds, guidance);
       for (int j = 0; j < count; ++j) {
         motion::Clip& clip = clips[static_cast<size_t>(j)];
+        generator::GroundGenerated(gen.options().sample, robot.model(), clip);
         motion::ComputeForwardKinematics(robot.model(), clip);  // body poses for dart eval
         const fs::path out = fs::path(a->output) / fmt::format("gen_{:03d}.npz", first + j);
         motion::WriteClipNpz(clip, out);

@@ -52,4 +52,5 @@ sample:
   rest_time: 0.5       # rest: s it must stay still; the clip is cut at the end of that rest
   rest_on_floor: true  # rest: the rest counts only within 3 cm of the object's start height
   smooth_sigma: 0.0    # Gaussian low-pass filter of the finished clip, in frames (0: none)
+  ground: false        # contact clean-up after that: each frame's root moved so the lower sole is on the floor
   max_batch: 8         # windows per batched denoiser call (larger batches run in parts; CPU: 8, a GPU wants 64+)

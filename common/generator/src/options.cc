@@ -82,6 +82,7 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   o.sample.rest_on_floor = sample.GetBool("rest_on_floor", o.sample.rest_on_floor);
   o.sample.smooth_sigma =
       sample.GetDouble("smooth_sigma", o.sample.smooth_sigma, Range::Between(0, 100));
+  o.sample.ground = sample.GetBool("ground", o.sample.ground);
   o.sample.goal_tolerance =
       sample.GetDouble("goal_tolerance", o.sample.goal_tolerance, Range::AtLeast(0));
   o.sample.min_segments = static_cast<int>(
@@ -111,7 +112,8 @@ std::string GeneratorOptions::ToYaml() const {
       "lr_final_fraction: {}, weight_decay: {}, ema: {}, window_stride: {}, "
       "seed: {}, log_every: {}, mirror: {}}}\n"
       "sample: {{max_frames: {}, stop: {}, goal_tolerance: {}, min_segments: {}, rest_motion: {}, "
-      "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, max_batch: {}}}\n",
+      "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, ground: {}, max_batch: "
+      "{}}}\n",
       device, history, horizon, model.architecture == Architecture::kFlat ? "flat" : "dual",
       model.width, model.heads, model.global_layers, model.local_layers, model.flat_layers,
       model.mlp_ratio, model.dropout, diffusion.train_steps, diffusion.ddim_steps,
@@ -122,7 +124,7 @@ std::string GeneratorOptions::ToYaml() const {
       train.log_every, train.mirror, sample.max_frames,
       sample.stop == StopRule::kRest ? "rest" : "goal", sample.goal_tolerance, sample.min_segments,
       sample.rest_motion, sample.rest_speed, sample.rest_time, sample.rest_on_floor,
-      sample.smooth_sigma, sample.max_batch);
+      sample.smooth_sigma, sample.ground, sample.max_batch);
 }
 
 void GeneratorOptions::Validate() const {

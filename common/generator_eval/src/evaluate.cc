@@ -183,6 +183,7 @@ EvalSet EvaluateGenerator(const generator::Generator& gen, const tasks::Task& ta
   const double sample_s = Seconds(t0);
   for (size_t i = 0; i < goals.size(); ++i) {
     motion::Clip& clip = set.clips[i];
+    generator::GroundGenerated(gen.options().sample, robot.model(), clip);
     motion::ComputeForwardKinematics(robot.model(), clip);
     GoalResult r;
     r.goal = goals[i];

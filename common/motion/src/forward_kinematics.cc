@@ -68,9 +68,21 @@ std::vector<std::string> RobotBodyNames(const mjModel* model) {
   return names;
 }
 
-void ComputeForwardKinematics(const mjModel* model, Clip& clip) {
-  const int free_adr = model->jnt_qposadr[FreeJoint(model)];
+FramePoser::FramePoser(const mjModel* model)
+    : model_(model), free_adr_(model->jnt_qposadr[FreeJoint(model)]) {
   const std::array<int, kG1NumJoints> adr = JointAddresses(model);
+  joint_adr_.assign(adr.begin(), adr.end());
+}
+
+void FramePoser::Pose(const Clip& clip, int f, mjData* data) const {
+  mju_copy(data->qpos, model_->qpos0, model_->nq);
+  for (int k = 0; k < 3; ++k) data->qpos[free_adr_ + k] = clip.root_pos(f, k);
+  for (int k = 0; k < 4; ++k) data->qpos[free_adr_ + 3 + k] = clip.root_quat(f, k);
+  for (int i = 0; i < kG1NumJoints; ++i) data->qpos[joint_adr_[i]] = clip.joint_pos(f, i);
+}
+
+void ComputeForwardKinematics(const mjModel* model, Clip& clip) {
+  const FramePoser poser(model);
   const std::vector<int> bodies = RobotBodies(model);
   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model));
   if (!data) Fail("MuJoCo: cannot allocate mjData");
@@ -81,10 +93,7 @@ void ComputeForwardKinematics(const mjModel* model, Clip& clip) {
   clip.body_pos_w.resize(t, 3 * nb);
   clip.body_quat_w.resize(t, 4 * nb);
   for (int f = 0; f < t; ++f) {
-    mju_copy(data->qpos, model->qpos0, model->nq);
-    for (int k = 0; k < 3; ++k) data->qpos[free_adr + k] = clip.root_pos(f, k);
-    for (int k = 0; k < 4; ++k) data->qpos[free_adr + 3 + k] = clip.root_quat(f, k);
-    for (int i = 0; i < kG1NumJoints; ++i) data->qpos[adr[i]] = clip.joint_pos(f, i);
+    poser.Pose(clip, f, data.get());
     mj_kinematics(model, data.get());
     for (Eigen::Index k = 0; k < nb; ++k) {
       const int b = bodies[static_cast<size_t>(k)];

@@ -115,7 +115,7 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
       "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
-      "rest_on_floor: false, smooth_sigma: 2.5}",
+      "rest_on_floor: false, smooth_sigma: 2.5, ground: true}",
       "t"));
   EXPECT_EQ(o.train.lr_schedule, LrSchedule::kCosine);
   EXPECT_EQ(o.train.warmup_steps, 7);
@@ -123,6 +123,19 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   EXPECT_EQ(o.sample.stop, StopRule::kRest);
   EXPECT_FALSE(o.sample.rest_on_floor);
   EXPECT_DOUBLE_EQ(o.sample.smooth_sigma, 2.5);
+  EXPECT_TRUE(o.sample.ground);
+  EXPECT_FALSE(GeneratorOptions{}.sample.ground);
+  // sample.ground on a clip: the lower sole to the floor (the demo hovering 5 cm comes down),
+  // nothing when it is off.
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  motion::Clip hover = motion::ReadClip(test_support::DemoNpz());
+  hover.root_pos.col(2).array() += 0.05;
+  motion::Clip off = hover, on = hover;
+  GroundGenerated(GeneratorOptions{}.sample, robot.model(), off);
+  EXPECT_EQ(off.root_pos, hover.root_pos);
+  GroundGenerated(o.sample, robot.model(), on);
+  EXPECT_EQ(on.metadata.at("generator_ground"), "1");
+  EXPECT_NEAR(on.root_pos(0, 2), hover.root_pos(0, 2) - 0.05, 0.006);  // the demo: +-5 mm
   const GeneratorOptions back = GeneratorOptions::FromConfig(Config::Parse(o.ToYaml(), "yaml"));
   EXPECT_EQ(back.ToYaml(), o.ToYaml());
   ExpectError([] { GeneratorOptions::FromConfig(Config::Parse("sample: {stop: never}", "t")); },

@@ -26,6 +26,7 @@
 #include "dart/generator/tokens.h"
 #include "dart/motion/clip.h"
 #include "dart/motion/features.h"
+#include "dart/motion/ground.h"
 #include "dart/tasks/task.h"
 
 namespace dart::generator {
@@ -50,6 +51,10 @@ Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& 
 // after the object moved more than sample.rest_motion from its start), or 0 when it has not
 // come to rest yet (or has no object).
 int ObjectRestEnd(const motion::Clip& clip, const SampleOptions& sample);
+
+// sample.ground on a finished clip of GenerateBatch (dart/motion/ground.h with the robot model
+// `model`; metadata generator_ground = 1); nothing when sample.ground is off.
+void GroundGenerated(const SampleOptions& sample, const mjModel* model, motion::Clip& clip);
 
 class Generator {
  public:

@@ -80,6 +80,11 @@ struct SampleOptions {
   bool rest_on_floor = true;  // kRest: the rest counts only near the object's start height
   // Gaussian low-pass filter of the finished clip (frames; 0: none), dart/motion/smooth.h.
   double smooth_sigma = 0.0;
+  // The contact clean-up of the finished (smoothed) clip, dart/motion/ground.h: each frame's root
+  // moved vertically so that the lower sole is on the floor. It needs the robot model, so the
+  // callers that have one apply it (generator_eval::EvaluateGenerator, `dart generate`) with
+  // generator::GroundGenerated (generator.h).
+  bool ground = false;
   // Windows per batched denoiser call: SampleWindows splits larger batches into runs of this
   // many. On the CPU larger ones are slower per window (glibc maps every big temporary afresh:
   // docs/generator.md "Speed"); a GPU wants far more.

@@ -25,6 +25,20 @@ MjModelPtr LoadMjModel(const std::filesystem::path& xml);
 // below it, in model order, so body 0 is the pelvis as BeyondMimic expects.
 std::vector<std::string> RobotBodyNames(const mjModel* model);
 
+// Writes a clip frame (root position and quaternion, the 29 G1 joints; everything else qpos0)
+// into an mjData's qpos. Throws dart::Error at construction if the model lacks a free joint or
+// one of the G1 joints.
+class FramePoser {
+ public:
+  explicit FramePoser(const mjModel* model);
+  void Pose(const Clip& clip, int frame, mjData* data) const;
+
+ private:
+  const mjModel* model_;
+  int free_adr_ = 0;
+  std::vector<int> joint_adr_;
+};
+
 // Replaces clip.body_names / body_pos_w / body_quat_w / body_lin_vel_w / body_ang_vel_w with the
 // model's robot bodies at every frame. Throws dart::Error if the model lacks a free joint or one
 // of the 29 G1 joints.
