@@ -23,6 +23,27 @@ bool Contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// The end of a variant (trained or loaded, its reported goals evaluated): the tuning goals
+// evaluated, its clips written, the observer told, the result kept.
+void FinishVariant(const generator::Generator& gen, const tasks::Task& task,
+                   const robot::RobotModel& robot, const ProtocolOptions& options,
+                   const ProtocolObserver& observer, VariantResult v, ProtocolResult& result) {
+  if (options.tune_seed) {
+    if (observer.on_stage) observer.on_stage(v.name, "evaluating on the tuning goals");
+    v.tune =
+        EvaluateGenerator(gen, task, robot, result.tune_goals, *options.tune_seed, options.eval);
+  }
+  if (!options.output.empty()) {
+    const std::filesystem::path dir = options.output / v.name;
+    std::filesystem::create_directories(dir);
+    for (size_t i = 0; i < v.report.clips.size(); ++i) {
+      motion::WriteClipNpz(v.report.clips[i], dir / fmt::format("goal_{:02d}.npz", i));
+    }
+  }
+  if (observer.on_variant) observer.on_variant(v);
+  result.variants.push_back(std::move(v));
+}
+
 }  // namespace
 
 ProtocolResult RunProtocol(const std::vector<motion::Clip>& clips, const tasks::Task& task,
@@ -93,20 +114,7 @@ ProtocolResult RunProtocol(const std::vector<motion::Clip>& clips, const tasks::
     stage(name, "evaluating on the reported goals");
     v.report = EvaluateGenerator(gen, task, robot, result.goals, options.seed, options.eval);
     if (curve) v.curve.push_back({v.steps, v.train_s, v.report.summary});
-    if (options.tune_seed) {
-      stage(name, "evaluating on the tuning goals");
-      v.tune =
-          EvaluateGenerator(gen, task, robot, result.tune_goals, *options.tune_seed, options.eval);
-    }
-    if (!options.output.empty()) {
-      const std::filesystem::path dir = options.output / name;
-      std::filesystem::create_directories(dir);
-      for (size_t i = 0; i < v.report.clips.size(); ++i) {
-        motion::WriteClipNpz(v.report.clips[i], dir / fmt::format("goal_{:02d}.npz", i));
-      }
-    }
-    if (observer.on_variant) observer.on_variant(v);
-    result.variants.push_back(std::move(v));
+    FinishVariant(gen, task, robot, options, observer, std::move(v), result);
   }
   return result;
 }
@@ -153,20 +161,7 @@ ProtocolResult EvaluateTrained(const generator::Generator& gen, const std::strin
   v.steps = gen.trained_steps();
   stage(name, "evaluating on the reported goals");
   v.report = EvaluateGenerator(gen, task, robot, result.goals, options.seed, options.eval);
-  if (options.tune_seed) {
-    stage(name, "evaluating on the tuning goals");
-    v.tune =
-        EvaluateGenerator(gen, task, robot, result.tune_goals, *options.tune_seed, options.eval);
-  }
-  if (!options.output.empty()) {
-    const std::filesystem::path dir = options.output / name;
-    std::filesystem::create_directories(dir);
-    for (size_t i = 0; i < v.report.clips.size(); ++i) {
-      motion::WriteClipNpz(v.report.clips[i], dir / fmt::format("goal_{:02d}.npz", i));
-    }
-  }
-  if (observer.on_variant) observer.on_variant(v);
-  result.variants.push_back(std::move(v));
+  FinishVariant(gen, task, robot, options, observer, std::move(v), result);
   return result;
 }
 
