@@ -1,7 +1,7 @@
 // sample.ground: the contact clean-up of a generated clip (torch-free).
-#include "dart/generator/generator.h"
-
 #include <string>
+
+#include "dart/generator/generator.h"
 
 namespace dart::generator {
 
