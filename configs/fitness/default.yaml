@@ -23,3 +23,4 @@ forward_kinematics: missing         # missing | always
 contact:
   mode: all_per_frame               # all_per_frame | per_contact
   threshold: 0.5
+  slack_frames: 1                   # an expected contact is made if the rollout makes it within this many frames

@@ -49,7 +49,7 @@
 <mujoco model="g1_29dof">
   <compiler angle="radian" autolimits="true"/>
 
-  <option timestep="0.005" integrator="implicit"/>
+  <option timestep="0.005" integrator="implicit" cone="elliptic"/>
 
   <default>
     <default class="g1">

@@ -63,14 +63,13 @@ script:                 # phase durations (s) and distances (m)
   present_hold: 1.0     # s, hand-off: box held at the goal until the end
   present_rise: 0.3     # hand-off: fraction of the lift in which the box only rises (clears the thighs), then comes in
   kick_back: 0.5        # s, kicking (right) foot swings back
-  kick_strike: 0.3      # s, foot forward to the box's rear face
   kick_return: 0.6      # s, foot back to its place
   kick_backswing: 0.15  # m, how far back the foot swings
   kick_height: 0.06     # m, sole height at the strike
-  kick_slide: 1.2       # s, the box slides to the goal (constant deceleration) after the strike
   kick_standoff: 0.06   # m, toe to the box's rear face in the kicking stance
-  kick_foot_yaw: 1.3    # rad, the kicking sole turns toes-out (side-foot kick: its inner side hits)
-  kick_depth: 0.02      # m, the strike key lies this far inside the rear face (box starts on contact)
+  kick_foot_yaw: 0.0    # rad, the kicking sole turns toes-out by this (0: the toe meets the rear face squarely)
+  kick_speed_ratio: 0.95 # foot speed at contact / the box's launch speed sqrt(2 mu g D) (docs/seeds.md)
+  kick_follow: 0.2      # m, the strike goes on this far past the contact point
 
 tasks:                  # per-task overrides of any gait / body / script key above; they win over
                         # the shared keys. These are built in (the code's defaults):

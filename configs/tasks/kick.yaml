@@ -22,11 +22,11 @@ seed:
   goal_distance: {min: 1.0, max: 2.0}  # m, |goal - origin|
   origin: [0.5, 0.0]
 box:
-  size: [0.32, 0.30, 0.30]
-  mass: 2.0
-  friction: 0.8
+  size: [0.32, 0.30, 0.30]  # m, the same box as the other tasks
+  mass: 1.0                 # kg, an empty carton: lighter than the carried box
+  friction: 0.3             # on the floor: 1-2 m need a launch of 2.4-3.4 m/s (docs/tasks.md)
 contacts:
-  distance: 0.05          # m: a foot probe this close to the box surface in the reference = contact
+  distance: 0.10          # m: a foot probe (the sole box centre, 9 cm behind the toe that strikes) this close to the box surface in the reference = contact
   pairs:
     - {robot: left_foot, object: box, phase: near}
     - {robot: right_foot, object: box, phase: near}

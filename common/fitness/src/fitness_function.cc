@@ -136,7 +136,11 @@ ContactTerm ScoreContacts(const ContactExpectation& expect, const Clip& rollout,
     int expected = 0, made = 0;
     for (Eigen::Index c = 0; c < k; ++c) {
       if (!(expect.mask(t, c) > thr)) continue;
-      const bool ok = rollout.contacts(t, column[static_cast<size_t>(c)]) > thr;
+      bool ok = false;
+      const int s = options.contact_slack_frames;
+      for (int u = std::max(0, t - s); u <= std::min(frames - 1, t + s) && !ok; ++u) {
+        ok = rollout.contacts(u, column[static_cast<size_t>(c)]) > thr;
+      }
       ++expected;
       made += ok ? 1 : 0;
       ++term.per_contact[static_cast<size_t>(c)].expected_frames;

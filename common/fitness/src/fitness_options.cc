@@ -97,6 +97,8 @@ FitnessOptions FitnessOptions::FromConfig(const Config& cfg) {
       contact.GetEnum("mode", {"all_per_frame", "per_contact"}, ToString(o.contact_mode)));
   o.contact_threshold =
       contact.GetDouble("threshold", o.contact_threshold, Range::Between(0.0, 1.0));
+  o.contact_slack_frames = static_cast<int>(
+      contact.GetInt("slack_frames", o.contact_slack_frames, Range::Between(0, 25)));
   return o;
 }
 

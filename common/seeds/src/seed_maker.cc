@@ -440,10 +440,13 @@ void PushScript(const Context& c, Authored& a, const ComPath& com) {
 }
 
 // Kick: the robot stands behind the box (right sole behind its centre, toe kick_standoff from
-// the rear face), shifts its weight to the left foot, swings the right foot back and through
-// the rear face, puts it back. The box starts at the strike and slides to the goal along a
-// straight line with constant deceleration over kick_slide s (a kinematic path: physics
-// decides what really happens).
+// the rear face), shifts its weight to the left foot, swings the right foot back, strikes the
+// rear face with the inner side of the foot (toes out by kick_foot_yaw), follows through and
+// puts the foot back. The strike is sized by physics: a box that slides a distance D on a floor
+// of friction mu leaves at v0 = sqrt(2 mu g D) and stops after 2 D / v0 s, so the foot meets the
+// face at kick_speed_ratio x v0 (a cosine ramp from the backswing to kick_follow past the
+// contact), and the box path decelerates at mu g from v0 (what physics does if the foot
+// launches it at v0).
 void KickScript(const Context& c, Authored& a, const ComPath&) {
   const auto& sc = c.o.script;
   const Eigen::Vector2d origin = c.task.spec().seed.origin.value_or(Eigen::Vector2d(0.5, 0.0));
@@ -452,43 +455,56 @@ void KickScript(const Context& c, Authored& a, const ComPath&) {
   const Eigen::Vector2d lat(-d.y(), d.x());
   const double yaw = std::atan2(d.y(), d.x());
   const double distance = (goal - origin).norm();
+  if (!(c.box.friction > 0)) {
+    Fail("kick seed: the box's friction must be > 0 (the strike speed follows from it; got {})",
+         c.box.friction);
+  }
+  constexpr double kGravity = 9.81;
+  const double v0 = std::sqrt(2.0 * c.box.friction * kGravity * distance);  // launch speed
+  const double slide = v0 > 0 ? 2.0 * distance / v0 : 0.0;                  // s, until it stops
   const double face = 0.5 * c.box.size.x();
   const Eigen::Vector2d right_sole = origin - (face + sc.kick_standoff + kToe) * d;
   a.gait = NewGait(c, right_sole + 0.5 * c.nominal.width * lat, yaw);
   Gait& g = *a.gait;
   g.Stand(sc.stand + c.o.gait.weight_shift, "stand");
-  const double swing = sc.kick_back + sc.kick_strike + sc.kick_return;
-  const double u_back = sc.kick_back / swing;
-  const double u_strike = (sc.kick_back + sc.kick_strike) / swing;
   const Eigen::Vector3d start(right_sole.x(), right_sole.y(), c.nominal.sole_z);
   const Eigen::Vector3d d3(d.x(), d.y(), 0);
   const Eigen::Vector3d back = start - sc.kick_backswing * d3 + Eigen::Vector3d(0, 0, 0.08);
-  // A side-foot kick: the sole turns by -kick_foot_yaw (toes outwards) on the way back, so
-  // that its inner side meets the rear face; the key lies kick_depth inside the face.
+  // The sole site where the foot (turned toes-out by kick_foot_yaw) first touches the rear
+  // face: its foremost corner along d lies kToe cos(yaw) + half_width sin(yaw) ahead of the
+  // site. Then the end of the follow-through.
   const double half_width = 0.035;  // sole half width (configs/robots/g1_29dof_robot.xml)
-  const Eigen::Vector3d face_point(origin.x() - face * d.x(), origin.y() - face * d.y(),
-                                   c.nominal.sole_z + sc.kick_height);
-  const Eigen::Vector3d through = face_point - (half_width - sc.kick_depth) * d3;
+  const double reach = kToe * std::cos(sc.kick_foot_yaw) + half_width * std::sin(sc.kick_foot_yaw);
+  const Eigen::Vector3d contact(origin.x() - (face + reach) * d.x(),
+                                origin.y() - (face + reach) * d.y(),
+                                c.nominal.sole_z + sc.kick_height);
+  const Eigen::Vector3d through = contact + sc.kick_follow * d3;
+  // On the cosine ramp back -> through, the contact is at ramp value f (its share of the way
+  // along d), reached at u_c with speed (pi / 2) sin(pi u_c) L / T: T follows from the speed.
+  const double length = (through - back).norm();
+  const double f = std::clamp((contact - back).dot(d3) / (through - back).dot(d3), 0.01, 0.99);
+  const double u_c = std::acos(1.0 - 2.0 * f) / std::numbers::pi;
+  const double v_foot = sc.kick_speed_ratio * v0;
+  const double strike =
+      std::max(0.05, 0.5 * std::numbers::pi * std::sin(std::numbers::pi * u_c) * length / v_foot);
+  const double swing = sc.kick_back + strike + sc.kick_return;
+  const double u_back = sc.kick_back / swing;
+  const double u_strike = (sc.kick_back + strike) / swing;
   const double t_swing = g.t();
-  g.AddSwing(kRight, right_sole, swing, 0.0, {{u_back, back}, {u_strike, through}}, true);
-  g.SetViaYaw({-0.5 * sc.kick_foot_yaw, -sc.kick_foot_yaw});
-  // The inner side reaches the face where the (linear) strike segment is kick_depth short of
-  // its key; the box starts there.
-  const double seg = (through - back).dot(d3);
-  const double f_contact = seg > 0 ? std::clamp((seg - sc.kick_depth) / seg, 0.0, 1.0) : 1.0;
-  const double t_hit = t_swing + sc.kick_back + f_contact * sc.kick_strike;
+  g.AddSwing(kRight, right_sole, swing, 0.0, {{u_back, back}, {u_strike, through}}, false);
+  g.SetViaYaw({-sc.kick_foot_yaw, -sc.kick_foot_yaw});
+  const double t_hit = t_swing + sc.kick_back + u_c * strike;
   g.Mark("kick back", t_swing, t_swing + sc.kick_back);
-  g.Mark("kick strike", t_swing + sc.kick_back, t_swing + sc.kick_back + sc.kick_strike);
-  g.Mark("kick return", t_swing + sc.kick_back + sc.kick_strike, g.t());
-  g.Stand(std::max(sc.settle, sc.kick_slide - (g.t() - t_hit) + 0.5), "settle");
+  g.Mark("kick strike", t_swing + sc.kick_back, t_swing + sc.kick_back + strike);
+  g.Mark("kick return", t_swing + sc.kick_back + strike, g.t());
+  g.Stand(std::max(sc.settle, slide - (g.t() - t_hit) + 0.5), "settle");
   a.duration = g.t();
   Channels& ch = a.ch;
   ch.box_yaw = yaw;
   const Eigen::Vector3d box0(origin.x(), origin.y(), HalfZ(c));
-  const double T = sc.kick_slide;
   ch.box_pos = [=](double t, int) {
-    if (t <= t_hit) return box0;
-    const double u = std::min((t - t_hit) / T, 1.0);
+    if (t <= t_hit || slide <= 0) return box0;
+    const double u = std::min((t - t_hit) / slide, 1.0);
     const double s = distance * (1.0 - (1.0 - u) * (1.0 - u));
     return Eigen::Vector3d(box0 + s * d3);
   };

@@ -87,16 +87,15 @@ void ReadScript(const Config& s, ScriptOptions& sc) {
   dur("present_hold", sc.present_hold);
   sc.present_rise = s.GetDouble("present_rise", sc.present_rise, Range::Between(0, 0.9));
   dur("kick_back", sc.kick_back);
-  dur("kick_strike", sc.kick_strike);
   dur("kick_return", sc.kick_return);
   dur("kick_backswing", sc.kick_backswing);
   dur("kick_height", sc.kick_height);
-  dur("kick_slide", sc.kick_slide);
   dur("kick_standoff", sc.kick_standoff);
   sc.kick_foot_yaw = s.GetDouble("kick_foot_yaw", sc.kick_foot_yaw, Range::Between(0, 1.6));
-  sc.kick_depth = s.GetDouble("kick_depth", sc.kick_depth, Range::Between(0, 0.1));
-  for (const double v : {sc.reach, sc.lift, sc.lower, sc.release, sc.kick_back, sc.kick_strike,
-                         sc.kick_return, sc.kick_slide}) {
+  sc.kick_speed_ratio =
+      s.GetDouble("kick_speed_ratio", sc.kick_speed_ratio, Range::Between(0.1, 5.0));
+  sc.kick_follow = s.GetDouble("kick_follow", sc.kick_follow, Range::Between(0.0, 0.5));
+  for (const double v : {sc.reach, sc.lift, sc.lower, sc.release, sc.kick_back, sc.kick_return}) {
     if (v < 0.05) Fail("{}: script durations of moving phases must be >= 0.05 s", s.file());
   }
 }

@@ -12,6 +12,7 @@
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/robot/mjcf_custom.h"
+#include "dart/sim/contacts.h"
 
 namespace dart::sim {
 namespace {
@@ -123,6 +124,17 @@ std::string SceneXml(const SceneOptions& o, const std::string& robot_file_name) 
         Num(o.box_pos.x()), Num(o.box_pos.y()), Num(o.box_pos.z()), Num(0.5 * o.box_size.x()),
         Num(0.5 * o.box_size.y()), Num(0.5 * o.box_size.z()), Num(o.box_mass), Num(o.box_friction),
         o.box_condim);
+    // MuJoCo combines two geoms' friction by their maximum, so against the floor (1.0) a box's
+    // own friction below 1 would be ignored. The box-floor contact is an explicit pair with the
+    // box's friction; the excluded world-box contacts would otherwise be generated twice. Hands
+    // and feet keep the maximum rule against the box.
+    xml += fmt::format(
+        "  <contact>\n"
+        "    <exclude body1=\"world\" body2=\"box\"/>\n"
+        "    <pair geom1=\"box_geom\" geom2=\"floor\" condim=\"{}\" friction=\"{} {} 0.005 0.0001 "
+        "0.0001\"/>\n"
+        "  </contact>\n",
+        o.box_condim, Num(o.box_friction), Num(o.box_friction));
   }
   xml += "</mujoco>\n";
   return xml;
@@ -389,6 +401,12 @@ StepResult Scene::Step(const PdCommand& command) {
     if (!r.status.ok()) break;
     ++r.physics_steps;
     r.saturated_max = std::max(r.saturated_max, pd_.last_saturated());
+    if (has_box()) {
+      const ContactSummary c = QueryContacts(*this);
+      const int touching[4] = {c.left_hand_box, c.right_hand_box, c.left_foot_box,
+                               c.right_foot_box};
+      for (int i = 0; i < 4; ++i) r.box_touched[static_cast<size_t>(i)] |= touching[i] > 0;
+    }
   }
   return r;
 }

@@ -9,8 +9,10 @@
 namespace dart::tracking {
 namespace {
 
-// Appends the scene's current state as frame `row` of `clip`.
-void Record(const sim::Scene& scene, int row, motion::Clip& clip) {
+// Appends the scene's current state as frame `row` of `clip`. A robot-box contact counts when
+// any physics step of the control step that led here made it (`step`; none for the first row).
+void Record(const sim::Scene& scene, int row, motion::Clip& clip,
+            const sim::StepResult* step = nullptr) {
   const mjData* d = scene.data();
   const sim::SceneIds& ids = scene.ids();
   for (int k = 0; k < 3; ++k) clip.root_pos(row, k) = d->qpos[ids.root_qpos + k];
@@ -21,8 +23,11 @@ void Record(const sim::Scene& scene, int row, motion::Clip& clip) {
     for (int k = 0; k < 4; ++k) clip.object_quat(row, k) = d->qpos[ids.box_qpos + 3 + k];
   }
   const sim::ContactSummary c = sim::QueryContacts(scene);
-  const double flags[] = {c.left_hand_box > 0 ? 1.0 : 0.0,   c.right_hand_box > 0 ? 1.0 : 0.0,
-                          c.left_foot_box > 0 ? 1.0 : 0.0,   c.right_foot_box > 0 ? 1.0 : 0.0,
+  auto box = [&](int now, int i) {
+    return now > 0 || (step != nullptr && step->box_touched[static_cast<size_t>(i)]) ? 1.0 : 0.0;
+  };
+  const double flags[] = {box(c.left_hand_box, 0),           box(c.right_hand_box, 1),
+                          box(c.left_foot_box, 2),           box(c.right_foot_box, 3),
                           c.left_foot_floor > 0 ? 1.0 : 0.0, c.right_foot_floor > 0 ? 1.0 : 0.0,
                           c.non_foot_floor > 0 ? 1.0 : 0.0};
   for (int k = 0; k < static_cast<int>(std::size(flags)); ++k) clip.contacts(row, k) = flags[k];
@@ -93,7 +98,7 @@ RolloutResult RunRollout(sim::Scene& scene, Tracker& tracker, const motion::Clip
       result.reason = fmt::format("simulation error at frame {}: {}", frame, step.status.message);
       break;
     }
-    Record(scene, rows++, out);
+    Record(scene, rows++, out, &step);
     if (progress) progress->Tick();
     const sim::FallCheck check = fall.Check(scene, sim::FallReference::FromClip(reference, frame));
     if (check.fallen) {

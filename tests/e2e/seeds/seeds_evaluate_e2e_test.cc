@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -61,14 +62,17 @@ TEST(SeedsEvaluate, WritesEveryStage) {
     const nlohmann::json report = ReadJson(run / "report" / ("eval_" + name + ".json"));
     EXPECT_EQ(report["fitness"]["fitness"].get<double>(), eval["fitness"].get<double>());
     // Every seed is tracked to the end: the demo with the box (6.48 s), 10 s of the LAFAN1 walk
-    // and the four kicks (3.18 s each, docs/seeds.md).
+    // and the four kicks (2.66-2.96 s, docs/seeds.md).
     EXPECT_TRUE(eval["completed"].get<bool>()) << name << ": " << eval["reason"];
     if (name.rfind("kick_", 0) == 0) {
-      EXPECT_NEAR(eval["tracked_duration_s"].get<double>(), 3.18, 0.02) << name;
-      // Fitness measured 0.598, 0.425, 0.470, 0.374 (docs/seeds.md); +-0.03 between builds.
-      const std::map<std::string, double> kick_fitness = {
-          {"kick_00", 0.598}, {"kick_01", 0.425}, {"kick_02", 0.470}, {"kick_03", 0.374}};
-      EXPECT_NEAR(eval["fitness"].get<double>(), kick_fitness.at(name), 0.03) << name;
+      // Measured 2.66, 2.78, 2.88, 2.96 s and fitness 0.832, 0.750, 0.691, 0.600 (docs/seeds.md);
+      // +-0.03 between builds.
+      const std::map<std::string, std::pair<double, double>> kick = {{"kick_00", {2.66, 0.832}},
+                                                                     {"kick_01", {2.78, 0.750}},
+                                                                     {"kick_02", {2.88, 0.691}},
+                                                                     {"kick_03", {2.96, 0.600}}};
+      EXPECT_NEAR(eval["tracked_duration_s"].get<double>(), kick.at(name).first, 0.02) << name;
+      EXPECT_NEAR(eval["fitness"].get<double>(), kick.at(name).second, 0.03) << name;
     } else {
       EXPECT_GT(eval["tracked_duration_s"].get<double>(), 6.0) << name;
     }

@@ -45,6 +45,18 @@ const FitnessFunction& Fn() {
   return fn;
 }
 
+// Contacts counted in the expected frame only (contact.slack_frames 0).
+const FitnessFunction& FnExact() {
+  static const FitnessFunction fn(
+      [] {
+        FitnessOptions o;
+        o.contact_slack_frames = 0;
+        return o;
+      }(),
+      Robot().model());
+  return fn;
+}
+
 FitnessResult Score(const Clip& rollout, const FitnessFunction& fn = Fn()) {
   FitnessInputs in;
   in.reference = &Demo();
@@ -296,7 +308,7 @@ TEST(FitnessFunctionTest, ContactTermFallsWithMissedFrames) {
   for (int missed : {1, 5, 20, 50, 100}) {
     Clip rollout = PerfectRollout();
     rollout.contacts.block(kHoldFirst, 0, missed, 1).setZero();  // left hand lets go
-    const FitnessResult r = Score(rollout);
+    const FitnessResult r = Score(rollout, FnExact());
     EXPECT_NEAR(r.contact.value, 1.0 - missed / 100.0, 1e-12) << missed;
     EXPECT_NEAR(r.fitness, r.contact.value, 1e-9);
     values.push_back(r.contact.value);
@@ -310,7 +322,7 @@ TEST(FitnessFunctionTest, MissingExpectedContactLowersByItsFraction) {
   rollout.contacts.block(kHoldFirst + 10, 1, 25, 1).setZero();
   // Contacts made where none is expected change nothing.
   rollout.contacts.block(0, 2, 50, 2).setOnes();
-  const FitnessResult frames = Score(rollout);
+  const FitnessResult frames = Score(rollout, FnExact());
   EXPECT_EQ(frames.contact.mode, "all_per_frame");
   EXPECT_EQ(frames.contact.expected_frames, 100);
   EXPECT_EQ(frames.contact.satisfied_frames, 75);
@@ -326,10 +338,27 @@ TEST(FitnessFunctionTest, MissingExpectedContactLowersByItsFraction) {
 
   FitnessOptions options;
   options.contact_mode = ContactMode::kPerContact;
+  options.contact_slack_frames = 0;
   const FitnessFunction fn(options, Robot().model());
   const FitnessResult pairs = Score(rollout, fn);
   EXPECT_EQ(pairs.contact.mode, "per_contact");
   EXPECT_NEAR(pairs.contact.value, 175.0 / 200.0, 1e-12);
+}
+
+// contact.slack_frames (default 1): a contact made one frame early or late counts; a gap of one
+// frame is forgiven, a gap of five loses its three inner frames.
+TEST(FitnessFunctionTest, ContactSlackForgivesAFrameEitherSide) {
+  Clip rollout = PerfectRollout();
+  rollout.contacts.block(kHoldFirst + 10, 0, 1, 1).setZero();
+  EXPECT_NEAR(Score(rollout).contact.value, 1.0, 1e-12);
+  EXPECT_NEAR(Score(rollout, FnExact()).contact.value, 0.99, 1e-12);
+  rollout.contacts.block(kHoldFirst + 30, 0, 5, 1).setZero();
+  EXPECT_NEAR(Score(rollout).contact.value, 0.97, 1e-12);
+  // Made only from the second expected frame on: the first is within the slack.
+  Clip late = PerfectRollout();
+  late.contacts.block(kHoldFirst, 0, 1, 2).setZero();
+  EXPECT_NEAR(Score(late).contact.value, 1.0, 1e-12);
+  EXPECT_NEAR(Score(late, FnExact()).contact.value, 0.99, 1e-12);
 }
 
 TEST(FitnessFunctionTest, NoExpectedContactsMeansContactTermOne) {

@@ -47,7 +47,9 @@ TEST(FitnessResultTest, JsonRoundTripKeepsEveryField) {
   EXPECT_LT(r.root_pos.value, 1.0);
   EXPECT_LT(r.leg.value, 1.0);
   EXPECT_LT(r.obj.value, 1.0);
-  EXPECT_NEAR(r.contact.value, 220.0 / 250.0, 1e-12);
+  // 30 frames without the right hand; the two at the gap's edges are within contact.slack_frames
+  // (1) of a made frame.
+  EXPECT_NEAR(r.contact.value, 222.0 / 250.0, 1e-12);
 
   const nlohmann::json j = ToJson(r);
   // Through text, as it travels.
@@ -74,7 +76,7 @@ TEST(FitnessResultTest, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(back.contact.applicable, r.contact.applicable);
   ASSERT_EQ(back.contact.per_contact.size(), 2u);
   EXPECT_EQ(back.contact.per_contact[1].name, "right_hand_box");
-  EXPECT_EQ(back.contact.per_contact[1].made_frames, 220);
+  EXPECT_EQ(back.contact.per_contact[1].made_frames, 222);
   EXPECT_EQ(ToJson(back), j);
 }
 

@@ -40,15 +40,17 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["task"], "kick");
   ASSERT_EQ(j["rows"].size(), 4u);
-  // Measured (2026-12-17): every kick tracked to the end (3.18 s), fitness 0.479, 0.504, 0.402
-  // and 0.423 in row order; bounds +-0.03 for numerical differences between builds.
-  const double measured[] = {0.479, 0.504, 0.402, 0.423};
+  // Measured (2026-12-17): every kick tracked to the end (2.74, 2.74, 2.92, 2.92 s), fitness
+  // 0.792, 0.816, 0.624 and 0.602 in row order; bounds +-0.03 for numerical differences between
+  // builds.
+  const double measured[] = {0.792, 0.816, 0.624, 0.602};
+  const double duration[] = {2.74, 2.74, 2.92, 2.92};
   int completed = 0, elite = 0;
   for (size_t i = 0; i < j["rows"].size(); ++i) {
     const nlohmann::json& row = j["rows"][i];
     ASSERT_FALSE(row.contains("error")) << row.dump();
     EXPECT_NEAR(row["fitness"].get<double>(), measured[i], 0.03) << row.dump();
-    EXPECT_NEAR(row["duration_s"].get<double>(), 3.18, 0.02);
+    EXPECT_NEAR(row["duration_s"].get<double>(), duration[i], 0.02);
     EXPECT_TRUE(row["completed"].get<bool>()) << row.dump();
     completed += row["completed"].get<bool>() ? 1 : 0;
     elite += row["elite"].get<bool>() ? 1 : 0;

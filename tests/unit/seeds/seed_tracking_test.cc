@@ -3,6 +3,7 @@
 // docs report: which seeds the robot tracks to the end and what happens to the box.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "dart/core/config.h"
@@ -32,18 +33,18 @@ TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
   const tracking::EvalReport r = Track("push", 0, "hand_forces: measured");
   EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
   ASSERT_TRUE(r.errors.has_box);
-  // Measured (docs/seeds.md): the box ends 0.10 m from the reference's, lifted at most 0.02 m,
-  // 0.97 m from where it started; bounds about 30 % off.
-  EXPECT_LT(r.errors.box_final_error, 0.13);
-  EXPECT_LT(r.errors.box_max_lift, 0.03) << "the box slides, it is not tipped over";
+  // Measured (docs/seeds.md): the box ends 0.23 m from the reference's, lifted at most 0.03 m,
+  // 0.92 m from where it started; bounds about 30 % off (the lift: 1 cm).
+  EXPECT_LT(r.errors.box_final_error, 0.30);
+  EXPECT_LT(r.errors.box_max_lift, 0.04) << "the box slides, it is not tipped over";
   const Eigen::Vector2d start(0.5, 0.0);  // configs/tasks/push.yaml seed.origin
-  EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 0.9);
+  EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 0.8);
 }
 
 // Hand-off: both seeds tracked to the end, the box lifted from the floor towards the goal
-// height: lifted 0.64 and 0.75 m, fitness 0.478 and 0.510 (docs/seeds.md).
+// height: lifted 0.66 and 0.78 m, fitness 0.464 and 0.482 (docs/seeds.md).
 TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
-  const double lift[] = {0.64, 0.75}, fitness[] = {0.478, 0.510};
+  const double lift[] = {0.66, 0.78}, fitness[] = {0.464, 0.482};
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(i);
     const tracking::EvalReport r = Track("handoff", i);
@@ -54,9 +55,10 @@ TEST(SeedTracking, HandoffSeedsAreTrackedToTheEndWithTheBoxLifted) {
 }
 
 // A hand-off presented close to the chest (1.0 m up, 0.30 m out, the nearest distance of the
-// seed range): with the box rising before it comes in (script.present_rise 0.3) the box stays
-// in the hands; lifted on the straight line from the floor it hits the thighs and drops.
-TEST(SeedTracking, HandoffCloseToTheChestKeepsTheBoxWhenItRisesFirst) {
+// seed range): with the box rising before it comes in (script.present_rise 0.3) the box is
+// presented 0.84 m up and 0.318 m out; lifted on the straight line from the floor, 0.81 m up and
+// 0.361 m out (with pyramidal friction cones that box hit the thighs and dropped to the floor).
+TEST(SeedTracking, HandoffCloseToTheChestComesInCloserWhenItRisesFirst) {
   const auto task = tasks::LoadTask("handoff");
   const robot::RobotModel robot = robot::RobotModel::Load();
   const Eigen::Vector2d goal(1.0, 0.301);
@@ -73,15 +75,17 @@ TEST(SeedTracking, HandoffCloseToTheChestKeepsTheBoxWhenItRisesFirst) {
   EXPECT_GT(rises.achieved_goal[0], 0.7) << "the box is presented, not dropped";
   const tracking::EvalReport straight = track("tasks: {handoff: {script: {present_rise: 0}}}");
   ASSERT_EQ(straight.achieved_goal.size(), 2);
-  EXPECT_LT(straight.achieved_goal[0], 0.3) << "the box ends on the floor";
+  // Distance errors 0.017 and 0.060 m.
+  EXPECT_LT(std::abs(rises.achieved_goal[1] - goal[1]), 0.03);
+  EXPECT_GT(std::abs(straight.achieved_goal[1] - goal[1]), 0.045);
 }
 
 // Pick-and-place: every seed is carried to the end and put down near its place (the grip at
 // the box centre and the hands anchored on the reference box while it is carried).
-// Measured (docs/seeds.md): lifted 0.51-0.53 m, set down 0.17, 0.15, 0.07 and 0.03 m from the
-// reference's place; bounds about 30 % off (at least 2 cm).
+// Measured (docs/seeds.md): lifted 0.50-0.53 m, set down 0.18, 0.13, 0.16 and 0.15 m from the
+// reference's place; bounds about 30 % off.
 TEST(SeedTracking, PickPlaceSeedsAreCarriedToTheEnd) {
-  const double final_error[] = {0.22, 0.20, 0.09, 0.05};
+  const double final_error[] = {0.23, 0.17, 0.21, 0.20};
   for (size_t i = 0; i < 4; ++i) {
     SCOPED_TRACE(i);
     const tracking::EvalReport r = Track("pick_place", i);
@@ -91,26 +95,37 @@ TEST(SeedTracking, PickPlaceSeedsAreCarriedToTheEnd) {
   }
 }
 
-// The same seeds with the hands on the box where it actually is (hand_anchor: box, the option
-// before): the box sags in the hands, the longest carry ends in a fall, and a shorter one keeps
-// the box more than twice as far from its reference (docs/seeds.md).
+// The same seed with the hands on the box where it actually is (hand_anchor: box, the option
+// before): the box sags in the hands and stays far from its reference, 0.282 m on average
+// against 0.074 m (docs/seeds.md; with pyramidal friction cones the longest carry also fell).
 TEST(SeedTracking, PickPlaceIsCarriedWorseWithTheHandsAnchoredOnTheActualBox) {
-  EXPECT_FALSE(Track("pick_place", 3, "hand_anchor: box").rollout.completed);
   const tracking::EvalReport on_box = Track("pick_place", 1, "hand_anchor: box");
   const tracking::EvalReport on_reference = Track("pick_place", 1);
-  EXPECT_GT(on_box.errors.box_mean, 2.0 * on_reference.errors.box_mean)
+  EXPECT_GT(on_box.errors.box_mean, 2.9 * on_reference.errors.box_mean)
       << on_box.errors.box_mean << " vs " << on_reference.errors.box_mean;
 }
 
-// Kick: the robot stays up and its foot meets the box; the first seed clears tau_f (0.001) and
-// the 0.5 of the earlier default (0.598, docs/seeds.md).
-TEST(SeedTracking, KickSeedStaysUpAndClearsTheThreshold) {
-  const tracking::EvalReport r = Track("kick", 0);
-  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-  EXPECT_DOUBLE_EQ(r.fitness.contact.value, 1.0);
-  EXPECT_DOUBLE_EQ(r.fitness.tau_f, 0.001);
-  EXPECT_TRUE(r.fitness.elite) << r.fitness.fitness;
-  EXPECT_NEAR(r.fitness.fitness, 0.598, 0.03);
+// Kick: every default seed is tracked to the end and sends the box at least 70 % of its goal
+// distance, ending within 0.3 m of the goal (issue 18's bar). Measured (docs/seeds.md): moved
+// 100-104 % of 1.0-2.0 m, final errors 0.04, 0.08, 0.08, 0.13 m, fitness 0.832-0.600.
+TEST(SeedTracking, KicksSendTheBoxToTheirGoals) {
+  const auto task = tasks::LoadTask("kick");
+  const std::vector<Seed> seeds = MakeDefaultSeeds("kick");
+  ASSERT_EQ(seeds.size(), 4u);
+  const double final_error[] = {0.06, 0.11, 0.11, 0.17};  // measured + 30 %
+  const Eigen::Vector2d origin(0.5, 0.0);                 // configs/tasks/kick.yaml seed.origin
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    SCOPED_TRACE(i);
+    const tracking::EvalReport r = Track("kick", i);
+    EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+    EXPECT_DOUBLE_EQ(r.fitness.contact.value, 1.0);
+    EXPECT_TRUE(r.fitness.elite) << r.fitness.fitness;
+    const Eigen::Vector2d goal = seeds[i].goal.head<2>();
+    ASSERT_EQ(r.achieved_goal.size(), 2);
+    const Eigen::Vector2d reached = r.achieved_goal.head<2>();
+    EXPECT_GT((reached - origin).norm(), 0.7 * (goal - origin).norm());
+    EXPECT_LT((reached - goal).norm(), final_error[i]);
+  }
 }
 
 }  // namespace

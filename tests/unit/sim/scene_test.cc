@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "dart/core/error.h"
 #include "test_util.h"
@@ -106,6 +107,51 @@ TEST(Scene, BoxOptionsOverride) {
   EXPECT_NEAR(m->body_mass[scene.ids().box_body], 5.5, 1e-9);
   EXPECT_NEAR(m->geom_friction[3 * g], 0.3, 1e-12);
   EXPECT_EQ(m->geom_condim[g], 3);
+}
+
+// The box slides on the floor with its own friction (an explicit box-floor pair; MuJoCo's
+// default rule would take the floor's 1.0): launched at v it stops after v^2 / (2 mu g).
+TEST(Scene, BoxSlidesWithItsOwnFriction) {
+  for (const double mu : {0.3, 0.8}) {
+    SceneOptions o = Options(true);
+    o.box_friction = mu;
+    Scene scene(o);
+    const SceneIds& ids = scene.ids();
+    scene.SetBoxPose({3.0, 0.0, 0.15 + 1e-4}, Eigen::Quaterniond::Identity());
+    const double v = 2.0;
+    scene.mutable_data()->qvel[ids.box_dof] = v;
+    for (int k = 0; k < 1000; ++k) scene.PhysicsStep(PdCommand::HoldDefault(scene.joints()));
+    const double slid = scene.BodyPos(ids.box_body).x() - 3.0;
+    const double expected = v * v / (2 * mu * 9.81);  // 0.68 m (0.3), 0.25 m (0.8)
+    // Measured 0.675 m and 0.2415 m (5 % short: the soft contact); MuJoCo's maximum rule gave
+    // 0.184 m for both (the floor's 1.0).
+    EXPECT_NEAR(slid, expected, 0.08 * expected) << "mu " << mu;
+  }
+}
+
+// Friction cones are elliptic: a box launched (and spinning) in any direction slides straight
+// and equally far. With MuJoCo's default pyramidal cones -15 deg became -25.6 deg, 20 deg 30.9
+// deg, and the distance varied from 1.55 m (0 deg) to 2.16 m (45 deg).
+TEST(Scene, BoxSlidesStraightInEveryDirection) {
+  for (const double deg : {0.0, -15.0, -30.0, 20.0, 45.0}) {
+    SceneOptions o = Options(true);
+    o.box_friction = 0.3;
+    Scene scene(o);
+    EXPECT_EQ(scene.model()->opt.cone, mjCONE_ELLIPTIC);
+    const SceneIds& ids = scene.ids();
+    const double a = deg * std::numbers::pi / 180;
+    scene.SetBoxPose({3.0, 0.0, 0.15 + 1e-4},
+                     Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())));
+    mjData* d = scene.mutable_data();
+    d->qvel[ids.box_dof] = 3 * std::cos(a);
+    d->qvel[ids.box_dof + 1] = 3 * std::sin(a);
+    d->qvel[ids.box_dof + 5] = 3.0;  // rad/s of spin
+    for (int k = 0; k < 1000; ++k) scene.PhysicsStep(PdCommand::HoldDefault(scene.joints()));
+    const Eigen::Vector3d p = scene.BodyPos(ids.box_body) - Eigen::Vector3d(3.0, 0.0, 0.0);
+    // Measured: 1.1 deg to the right of the launch (the spin), 1.553 m every time.
+    EXPECT_NEAR(std::atan2(p.y(), p.x()) * 180 / std::numbers::pi, deg, 1.5) << deg;
+    EXPECT_NEAR(std::hypot(p.x(), p.y()), 9.0 / (2 * 0.3 * 9.81), 0.04) << deg;
+  }
 }
 
 TEST(Scene, OptionsFromConfig) {

@@ -60,6 +60,10 @@ struct FitnessOptions {
   // A rollout contact flag counts as made when > contact_threshold; a mask entry as expected
   // when > contact_threshold.
   double contact_threshold = 0.5;
+  // An expected contact counts as made when the rollout makes it within this many frames of the
+  // expected one (a kick's toe is on the box for one or two control steps, and the reference's
+  // proximity rule is no more exact than that).
+  int contact_slack_frames = 1;
   ForwardKinematicsMode forward_kinematics = ForwardKinematicsMode::kMissing;
 
   // Bodies for R_pos and R_vel; empty = dart::robot::TrackedBodyNames() (the 14 of BeyondMimic).

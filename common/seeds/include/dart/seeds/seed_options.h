@@ -87,17 +87,18 @@ struct ScriptOptions {
   // Hand-off: the fraction of the lift during which the box only rises before it also moves
   // towards its presenting place (0: straight from the floor to the goal).
   double present_rise = 0.3;
-  // Kick: the right foot swings back, strikes the rear face, returns; the box then slides to
-  // the goal along a straight line with constant deceleration over kick_slide s.
-  double kick_back = 0.5;        // s, foot swings back
-  double kick_strike = 0.3;      // s, foot forward to the face
-  double kick_return = 0.6;      // s, foot back to its place
-  double kick_backswing = 0.15;  // m, how far back the foot swings
-  double kick_height = 0.06;     // m, sole height at the strike
-  double kick_slide = 1.2;       // s, box slide duration
-  double kick_standoff = 0.06;   // m, toe to rear face before the kick
-  double kick_foot_yaw = 1.3;    // rad, the kicking sole turns toes-out by this (side-foot kick)
-  double kick_depth = 0.02;      // m, the strike key lies this far inside the rear face
+  // Kick: the right foot swings back, strikes the rear face fast enough for the box to slide to
+  // the goal on the floor's friction (launch speed v0 = sqrt(2 mu g D), mu the box's friction,
+  // D the goal distance), follows through and returns; the box slides along a straight line
+  // decelerating at mu g (docs/seeds.md).
+  double kick_back = 0.5;          // s, foot swings back
+  double kick_return = 0.6;        // s, foot back to its place
+  double kick_backswing = 0.15;    // m, how far back the foot swings
+  double kick_height = 0.06;       // m, sole height at the strike
+  double kick_standoff = 0.06;     // m, toe to rear face before the kick
+  double kick_foot_yaw = 0.0;      // rad, the kicking sole turns toes-out by this (0: toe kick)
+  double kick_speed_ratio = 0.95;  // foot speed at contact / the box's launch speed v0
+  double kick_follow = 0.2;        // m, the strike goes on this far past the contact point
 };
 
 // The default seed goals: per task a list (push, kick, pick_place: distance from the seed

@@ -79,6 +79,9 @@ struct StepResult {
   SimStatus status;
   int physics_steps = 0;  // taken in this call
   int saturated_max = 0;  // most joints clamped at +-effort in any physics step
+  // Robot-box contacts made in any physics step of the call (left hand, right hand, left foot,
+  // right foot): a fast kick touches the box and is gone again between two control steps.
+  std::array<bool, 4> box_touched{};
 };
 
 class Scene {
