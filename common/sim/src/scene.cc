@@ -64,6 +64,17 @@ Eigen::Quaterniond RowQuat(const motion::RowMatrix& m, int row) {
   return motion::QuatFromWxyz(m.row(row).data()).normalized();
 }
 
+// Within this of the floor (m) a box's lowest corner counts as lying on it (SetState).
+constexpr double kBoxRestHeight = 0.01;
+
+// The height of a box's lowest corner: its centre's height less the half extents projected on
+// the world's vertical.
+double BoxLowestPoint(const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat,
+                      const Eigen::Vector3d& size) {
+  const Eigen::Vector3d up = quat.toRotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
+  return pos.z() - 0.5 * size.cwiseProduct(up.cwiseAbs()).sum();
+}
+
 void CheckRows(const motion::RowMatrix& m, int rows, int cols, const char* what) {
   if (m.rows() != rows || m.cols() != cols) {
     Fail("clip: {} is {} x {}, expected {} x {}", what, m.rows(), m.cols(), rows, cols);
@@ -312,7 +323,17 @@ void Scene::SetState(const motion::Clip& clip, int frame) {
       d->qvel[j.dof_adr] = (clip.joint_pos(hi, j.index) - clip.joint_pos(lo, j.index)) / dt;
     }
   }
-  if (object) set_free(ids_.box_qpos, ids_.box_dof, clip.object_pos, clip.object_quat);
+  if (object) {
+    set_free(ids_.box_qpos, ids_.box_dof, clip.object_pos, clip.object_quat);
+    // A box lying on the floor starts at rest: only the robot can set it moving, and the physics
+    // does that. The reference's finite difference would otherwise hand it whatever jump the clip
+    // makes next (a generated clip's box that leaps 0.8 m from its start in one frame got 39 m/s
+    // and flew 130 m).
+    if (BoxLowestPoint(clip.object_pos.row(frame).transpose(), RowQuat(clip.object_quat, frame),
+                       options_.box_size) < kBoxRestHeight) {
+      for (int k = 0; k < 6; ++k) d->qvel[ids_.box_dof + k] = 0.0;
+    }
+  }
   d->time = frame / clip.fps;
   mj_forward(m, d);
   ClearStatus();

@@ -61,10 +61,10 @@ TEST(WholeBodyController, HoldsTheDefaultPoseWithTheRealGains) {
   const StandResult r = Stand(WbcOptions{}, 4.0);
   std::printf("measured com %.5f m, drop %.5f m, joints %.4f rad, residual %.3f N\n",
               r.max_com_error, r.pelvis_drop, r.max_joint_error, r.mean_residual);
-  // Measured (2026-12-17): CoM 0.85 mm, pelvis drop 0.31 mm, joints 0.023 rad, mean residual
-  // 0.90 N; bounds about 30 % above.
-  EXPECT_LT(r.max_com_error, 0.0011);
-  EXPECT_LT(std::abs(r.pelvis_drop), 0.0004);
+  // Measured (2026-12-17, elliptic friction cones): CoM 0.92 mm, pelvis drop 0.41 mm, joints
+  // 0.023 rad, mean residual 0.83 N; bounds about 30 % above.
+  EXPECT_LT(r.max_com_error, 0.0012);
+  EXPECT_LT(std::abs(r.pelvis_drop), 0.00055);
   EXPECT_LT(r.max_joint_error, 0.03);
   EXPECT_EQ(r.last_points, 8);  // both soles, 4 corners each
   EXPECT_LT(r.mean_residual, 1.2);

@@ -219,7 +219,8 @@ TEST(Scene, SetStateVelocitiesFollowTheFreeJointConvention) {
   const mjModel* m = scene.model();
   double max_ang = 0.0, max_box_ang = 0.0;
   for (int frame : {0, 60, 150, 200, 250}) {
-    const motion::Clip pair = motion::SliceFrames(clip, frame, frame + 2);
+    motion::Clip pair = motion::SliceFrames(clip, frame, frame + 2);
+    pair.object_pos.col(2).array() += 1.0;  // off the floor, where a box keeps its velocity
     scene.SetState(pair, 0);
     std::vector<mjtNum> qpos(scene.data()->qpos, scene.data()->qpos + m->nq);
     const std::vector<mjtNum> qvel(scene.data()->qvel, scene.data()->qvel + m->nv);
@@ -240,6 +241,38 @@ TEST(Scene, SetStateVelocitiesFollowTheFreeJointConvention) {
   // The root and the box do turn: the check is not vacuous.
   EXPECT_GT(max_ang, 0.05);
   std::printf("max root angular speed %.3f rad/s, box %.3f rad/s\n", max_ang, max_box_ang);
+}
+
+// A box lying on the floor starts at rest whatever the clip's next frame does (a generated clip
+// whose box leaps away in one frame must not launch it); a box off the floor keeps the clip's
+// velocity.
+TEST(Scene, SetStateStartsABoxOnTheFloorAtRest) {
+  Scene scene(Options(true));
+  const double half = 0.5 * scene.options().box_size.z();
+  motion::Clip clip = motion::ReadClip(DemoPath());
+  clip = motion::SliceFrames(clip, 0, 2);
+  for (const double z : {half, half + 0.005, half + 0.2}) {
+    clip.object_pos.row(0) << 1.0, 0.0, z;
+    clip.object_pos.row(1) << 1.8, 0.2, z;  // 0.82 m in one frame
+    clip.object_quat.row(0) << 1, 0, 0, 0;
+    clip.object_quat.row(1) << 1, 0, 0, 0;
+    scene.SetState(clip, 0);
+    const double speed =
+        Eigen::Map<const Eigen::Vector3d>(scene.data()->qvel + scene.ids().box_dof).norm();
+    if (z < half + 0.01) {
+      EXPECT_EQ(speed, 0.0) << "box centre at " << z;
+    } else {
+      EXPECT_NEAR(speed, 0.8246 * clip.fps, 1e-3 * clip.fps) << "box centre at " << z;
+    }
+  }
+  // Tilted 45 degrees about x on its edge: the lowest corner decides, not the centre.
+  const double edge = 0.5 * std::hypot(scene.options().box_size.y(), scene.options().box_size.z());
+  clip.object_pos.row(0) << 1.0, 0.0, edge;
+  const Eigen::Quaterniond tilt(Eigen::AngleAxisd(std::numbers::pi / 4, Eigen::Vector3d::UnitX()));
+  clip.object_quat.row(0) << tilt.w(), tilt.x(), tilt.y(), tilt.z();
+  scene.SetState(clip, 0);
+  EXPECT_EQ(Eigen::Map<const Eigen::Vector3d>(scene.data()->qvel + scene.ids().box_dof).norm(),
+            0.0);
 }
 
 TEST(Scene, SetStateRejectsABadClip) {

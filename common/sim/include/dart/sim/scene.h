@@ -113,7 +113,8 @@ class Scene {
   // Sets qpos to frame `frame` of `clip` (root, 29 joints, and the box from object_pos/quat when
   // both clip and scene have one) and qvel by central differences of the clip (one-sided at the
   // ends), in MuJoCo's free-joint convention: linear velocity in the world frame, angular velocity
-  // in the body frame. Then mj_forward. Clears the error state; the time becomes frame / fps.
+  // in the body frame; a box lying on the floor at `frame` (its lowest corner within 1 cm of it)
+  // starts at rest. Then mj_forward. Clears the error state; the time becomes frame / fps.
   // Throws dart::Error for a frame out of range or a clip of the wrong shape.
   void SetState(const motion::Clip& clip, int frame);
 
