@@ -48,6 +48,7 @@ struct MakeArgs {
 struct PanelArgs {
   std::string task, config, tracker = "wbc", tracker_config, fitness_config, output;
   std::vector<double> distances, angles, heights;
+  double tolerance = 0.2;  // m: a goal counts as reached within this of the achieved goal
   bool json = false, no_progress = false;
 };
 
@@ -184,10 +185,12 @@ void WritePanelPng(const nlohmann::json& report, const tasks::Task& task,
   cv::rectangle(img, {kMargin, kTop}, {kMargin + size, kTop + size}, black, 1);
   const auto& axes = task.spec().axes;
   const auto& s = report["summary"];
-  cv::putText(img,
-              fmt::format("seeds panel {}: {} of {} tracked to the end, {} elite", task.name(),
-                          s["completed"].get<int>(), s["goals"].get<int>(), s["elite"].get<int>()),
-              {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1, cv::LINE_AA);
+  cv::putText(
+      img,
+      fmt::format("seeds panel {}: {} of {} tracked to the end, {} within {} m, {} elite",
+                  task.name(), s["completed"].get<int>(), s["goals"].get<int>(),
+                  s["reached"].get<int>(), s["tolerance"].get<double>(), s["elite"].get<int>()),
+      {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1, cv::LINE_AA);
   cv::putText(img,
               fmt::format("{} ({}) {:.2f} .. {:.2f}", axes[0].name, axes[0].unit, cx - span / 2,
                           cx + span / 2),
@@ -229,7 +232,8 @@ void RunPanel(const PanelArgs& a) {
   // The grid, as the default goals of a copy of the options (the same conversion to the task's
   // goal axes as the defaults).
   std::vector<Eigen::Vector2d> grid;
-  if (a.task == "handoff") {
+  const seeds::SeedScript& script = seeds::FindSeedScript(a.task);
+  if (script.goal_form == seeds::GoalForm::kHeightDistance) {
     if (!a.angles.empty()) {
       Fail("dart seeds panel: --angles is for push, kick and pick_place");
     }
@@ -242,7 +246,6 @@ void RunPanel(const PanelArgs& a) {
         grid.emplace_back(x, y);
       }
     }
-    options.goals.handoff = grid;
   } else {
     if (!a.heights.empty()) {
       Fail("dart seeds panel: --heights is for the hand-off");
@@ -255,16 +258,8 @@ void RunPanel(const PanelArgs& a) {
         grid.emplace_back(x, y);
       }
     }
-    if (a.task == "push") {
-      options.goals.push = grid;
-    }
-    if (a.task == "kick") {
-      options.goals.kick = grid;
-    }
-    if (a.task == "pick_place") {
-      options.goals.pick_place = grid;
-    }
   }
+  options.goals.by_task[a.task] = grid;
   const std::vector<Eigen::VectorXd> goals = seeds::DefaultSeedGoals(*task, options);
   for (const auto& g : goals) {  // every bad goal before work
     seeds::RequireSeedGoal(*task, g);
@@ -274,7 +269,9 @@ void RunPanel(const PanelArgs& a) {
   const robot::RobotModel robot = robot::RobotModel::Load();
 
   nlohmann::json rows = nlohmann::json::array();
-  int made = 0, completed = 0, elite = 0;
+  int made = 0, completed = 0, elite = 0, reached = 0;
+  const bool polar = script.goal_form == seeds::GoalForm::kPolar;
+  const Eigen::Vector2d origin = range.origin.value_or(Eigen::Vector2d::Zero());
   double fitness_sum = 0, duration_sum = 0, duration_min = 1e9, duration_max = 0;
   Progress progress(fmt::format("panel {}", a.task), static_cast<int64_t>(goals.size()),
                     !a.no_progress && !a.json);
@@ -306,6 +303,15 @@ void RunPanel(const PanelArgs& a) {
       if (r.achieved_goal.size() == goals[i].size()) {
         row["achieved_goal"] = std::vector<double>(r.achieved_goal.data(),
                                                    r.achieved_goal.data() + r.achieved_goal.size());
+        const double error = (r.achieved_goal - goals[i]).norm();
+        row["goal_error"] = error;
+        const bool hit = r.rollout.completed && error <= a.tolerance;
+        row["reached"] = hit;
+        reached += hit ? 1 : 0;
+        if (polar) {  // the distances from the seed origin, requested and achieved in physics
+          row["requested_distance_m"] = (goals[i].head<2>() - origin).norm();
+          row["achieved_distance_m"] = (r.achieved_goal.head<2>() - origin).norm();
+        }
       }
       if (!a.output.empty()) {
         kept.push_back(std::move(seed));
@@ -322,6 +328,8 @@ void RunPanel(const PanelArgs& a) {
                             {"made", made},
                             {"completed", completed},
                             {"elite", elite},
+                            {"reached", reached},
+                            {"tolerance", a.tolerance},
                             {"mean_fitness", made > 0 ? fitness_sum / made : 0.0},
                             {"duration_min_s", made > 0 ? duration_min : 0.0},
                             {"duration_max_s", made > 0 ? duration_max : 0.0},
@@ -343,8 +351,9 @@ void RunPanel(const PanelArgs& a) {
     fmt::print("{}\n", report.dump(2));
     return;
   }
-  fmt::print("{:<18} {:>8} {:>10} {:>8} {:>6} {:>9}  {}\n", "goal", "clip_s", "tracked_s",
-             "fitness", "elite", "box_err", "outcome");
+  fmt::print("{:<18} {:>8} {:>10} {:>8} {:>6} {:>9} {:>9} {:>13}  {}\n", "goal", "clip_s",
+             "tracked_s", "fitness", "elite", "box_err", "goal_err", polar ? "dist req/ach" : "",
+             "outcome");
   for (const auto& row : rows) {
     const std::vector<double> g = row["goal"];
     const std::string goal = fmt::format("{:.3f}", fmt::join(g, ","));
@@ -352,18 +361,25 @@ void RunPanel(const PanelArgs& a) {
       fmt::print("{:<18} error: {}\n", goal, row["error"].get<std::string>());
       continue;
     }
-    fmt::print("{:<18} {:>8.2f} {:>10.2f} {:>8.3f} {:>6} {:>9}  {}\n", goal,
+    const auto num = [&](const char* key) {
+      return row.contains(key) ? fmt::format("{:.3f}", row[key].get<double>()) : std::string("-");
+    };
+    const std::string distances =
+        row.contains("achieved_distance_m")
+            ? fmt::format("{:.2f}/{:.2f}", row["requested_distance_m"].get<double>(),
+                          row["achieved_distance_m"].get<double>())
+            : "";
+    fmt::print("{:<18} {:>8.2f} {:>10.2f} {:>8.3f} {:>6} {:>9} {:>9} {:>13}  {}\n", goal,
                row["duration_s"].get<double>(), row["tracked_s"].get<double>(),
                row["fitness"].get<double>(), row["elite"].get<bool>() ? "yes" : "no",
-               row.contains("box_final_error_m")
-                   ? fmt::format("{:.3f}", row["box_final_error_m"].get<double>())
-                   : "-",
+               num("box_final_error_m"), num("goal_error"), distances,
                row["completed"].get<bool>() ? "to the end" : row["reason"].get<std::string>());
   }
   fmt::print(
-      "{}: {} goals, {} made, {} tracked to the end, {} elite (fitness >= {}), mean fitness "
-      "{:.3f}, clips {:.2f}-{:.2f} s (mean {:.2f})\n",
-      a.task, n, made, completed, elite, fit.options().TauF(a.task),
+      "{}: {} goals, {} made, {} tracked to the end, {} reached (to the end and within {} m of "
+      "the goal), {} elite (fitness >= {}), mean fitness {:.3f}, clips {:.2f}-{:.2f} s (mean "
+      "{:.2f})\n",
+      a.task, n, made, completed, reached, a.tolerance, elite, fit.options().TauF(a.task),
       summary["mean_fitness"].get<double>(), summary["duration_min_s"].get<double>(),
       summary["duration_max_s"].get<double>(), summary["duration_mean_s"].get<double>());
 }
@@ -410,6 +426,11 @@ void AddSeedsCommands(CLI::App& app) {
                 "Hand-off goal heights, m (default: 3 across the seed range)")
       ->delimiter(',')
       ->check(Between(0, 3, "m"));
+  p->add_option("--tolerance", panel->tolerance,
+                "A goal counts as reached when tracked to the end with the achieved goal this "
+                "close (task units, m)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   p->add_option("--config", panel->config, "Seed options (default configs/seeds/default.yaml)");
   p->add_option("--tracker", panel->tracker, "Tracker (docs/control.md)");
   p->add_option("--tracker-config", panel->tracker_config,

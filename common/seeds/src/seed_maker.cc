@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
+#include <memory>
 #include <numbers>
-#include <optional>
 #include <ranges>
 
 #include "dart/balance/preview_controller.h"
@@ -20,620 +19,15 @@
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/motion/object_metadata.h"
+#include "dart/seeds/seed_scripts.h"
 #include "dart/tasks/task_registry.h"
+#include "script.h"
 
+// The pipeline shared by every seed script: the script (scripts/, chosen through the registry),
+// ZMP preview control of the CoM, the box and palm paths, whole-body IK per frame, the filter and
+// the contact columns.
 namespace dart::seeds {
 namespace {
-
-constexpr int kLeft = 0, kRight = 1;
-const char* const kSole[2] = {"left_foot", "right_foot"};
-const char* const kPalm[2] = {"left_palm", "right_palm"};
-// Half length of the sole box in front of the sole site (configs/robots/g1_29dof_robot.xml).
-constexpr double kToe = 0.09;
-
-// Smooth 0 -> 1 (cosine) over [a, b].
-double Ramp(double t, double a, double b) {
-  if (t <= a) return 0.0;
-  if (t >= b) return 1.0;
-  return 0.5 - 0.5 * std::cos(std::numbers::pi * (t - a) / (b - a));
-}
-
-Eigen::Matrix2d Rot2(double yaw) {
-  Eigen::Matrix2d r;
-  r << std::cos(yaw), -std::sin(yaw), std::sin(yaw), std::cos(yaw);
-  return r;
-}
-Eigen::Quaterniond YawQuat(double yaw) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-}
-
-// Piecewise values between keys (time, value), cosine-blended, held outside.
-template <typename V>
-class Keys {
- public:
-  explicit Keys(V initial) { keys_.push_back({0.0, initial}); }
-  // The value holds until t, then blends to v over [t, t + d].
-  void To(double t, double d, V v) {
-    keys_.push_back({t, keys_.back().second});
-    keys_.push_back({t + d, v});
-  }
-  V At(double t) const {
-    if (t <= keys_.front().first) return keys_.front().second;
-    for (size_t i = 1; i < keys_.size(); ++i) {
-      if (t <= keys_[i].first) {
-        const auto& [t0, v0] = keys_[i - 1];
-        const auto& [t1, v1] = keys_[i];
-        const double s = t1 > t0 ? Ramp(t, t0, t1) : 1.0;
-        return v0 + s * (v1 - v0);
-      }
-    }
-    return keys_.back().second;
-  }
-  V Max() const {
-    V m = keys_.front().second;
-    for (const auto& k : keys_) m = std::max(m, k.second);
-    return m;
-  }
-
- private:
-  std::vector<std::pair<double, V>> keys_;
-};
-
-// One swing of a sole: from -> to over [t0, t1] (xy cosine blend, half-sine lift), or through
-// `via` points (phase in [0, 1], position) when given.
-struct Swing {
-  int foot = kRight;
-  double t0 = 0, t1 = 0;
-  Eigen::Vector3d from, to;
-  Eigen::Vector2d stance;  // the other sole's xy (ZMP target)
-  double height = 0;
-  std::vector<std::pair<double, Eigen::Vector3d>> via;
-  std::vector<double> via_yaw;  // sole yaw offsets (rad) at the via points; 0 at the ends
-  bool linear_via = false;
-};
-
-struct Phase {
-  std::string name;
-  double t0 = 0, t1 = 0;
-};
-
-// The footstep plan and the phases of a script.
-class Gait {
- public:
-  Gait(const GaitOptions& o, Eigen::Vector2d centre, double yaw, double width, double sole_z,
-       Eigen::Vector2d com_offset)
-      : o_(o), yaw_(yaw), width_(width), sole_z_(sole_z), com_offset_(com_offset) {
-    const Eigen::Vector2d lateral = Lateral();
-    feet_[kLeft] = centre + 0.5 * width * lateral;
-    feet_[kRight] = centre - 0.5 * width * lateral;
-  }
-
-  double t() const { return t_; }
-  double yaw() const { return yaw_; }
-  Eigen::Vector2d Heading() const { return {std::cos(yaw_), std::sin(yaw_)}; }
-  Eigen::Vector2d Lateral() const { return {-std::sin(yaw_), std::cos(yaw_)}; }
-  // Where the ZMP rests in double support (feet middle + the default pose's CoM offset).
-  Eigen::Vector2d Mid() const {
-    return 0.5 * (feet_[kLeft] + feet_[kRight]) + Rot2(yaw_) * com_offset_;
-  }
-  Eigen::Vector2d Centre() const { return 0.5 * (feet_[kLeft] + feet_[kRight]); }
-  Eigen::Vector2d Foot(int f) const { return feet_[f]; }
-  const std::vector<Phase>& phases() const { return phases_; }
-  const std::vector<Swing>& swings() const { return swings_; }
-
-  // A phase of `d` seconds with the feet still.
-  void Stand(double d, const std::string& name) {
-    Begin(name);
-    t_ += d;
-    End();
-  }
-  // Steps of the gait centre by `displacement` (world x-y) at the current heading: n steps of
-  // at most step_length, then a closing step; the first foot is the one on the side of the
-  // lateral motion.
-  void Walk(const Eigen::Vector2d& displacement, const std::string& name) {
-    Begin(name);
-    const double length = displacement.norm();
-    if (length < 1e-6) {
-      t_ += o_.double_support;
-      End();
-      return;
-    }
-    const int n = std::max(1, static_cast<int>(std::ceil(length / o_.step_length - 1e-9)));
-    const Eigen::Vector2d v = displacement / n;
-    const int first = v.dot(Lateral()) > 1e-9 ? kLeft : kRight;
-    const Eigen::Vector2d c0 = Centre();
-    const Eigen::Vector2d lateral = Lateral();
-    t_ += o_.weight_shift;
-    for (int i = 1; i <= n + 1; ++i) {
-      const int f = (i % 2 == 1) ? first : 1 - first;
-      const Eigen::Vector2d c = c0 + std::min(i, n) * v;
-      const Eigen::Vector2d to = c + (f == kLeft ? 0.5 : -0.5) * width_ * lateral;
-      if (i > 1) t_ += o_.double_support;
-      AddSwing(f, to, o_.single_support, o_.swing_height, {}, false);
-    }
-    t_ += o_.weight_shift;
-    End();
-  }
-  // A swing of foot f to `to` over `d` seconds (through `via` if not empty), with the weight
-  // shifted to the other foot first.
-  void AddSwing(int f, const Eigen::Vector2d& to, double d, double height,
-                std::vector<std::pair<double, Eigen::Vector3d>> via, bool linear) {
-    Swing s;
-    s.foot = f;
-    s.t0 = t_;
-    s.t1 = t_ + d;
-    s.from = Eigen::Vector3d(feet_[f].x(), feet_[f].y(), sole_z_);
-    s.to = Eigen::Vector3d(to.x(), to.y(), sole_z_);
-    s.stance = feet_[1 - f];
-    s.height = height;
-    s.via = std::move(via);
-    s.via_yaw.assign(s.via.size(), 0.0);
-    s.linear_via = linear;
-    swings_.push_back(std::move(s));
-    feet_[f] = to;
-    t_ += d;
-  }
-
-  // The ZMP reference at time t.
-  Eigen::Vector2d ZmpAt(double t) const {
-    // Keys: the stance keys of the swings; between two swings further apart than two weight
-    // shifts (or before the first / after the last) the ZMP rests at the middle of the feet.
-    if (swings_.empty()) return Mid();
-    auto mid_after = [&](size_t i) {  // feet middle after swing i (-1: before all)
-      Eigen::Vector2d l = init_feet_[kLeft], r = init_feet_[kRight];
-      for (size_t k = 0; k <= i && i != static_cast<size_t>(-1); ++k) {
-        (swings_[k].foot == kLeft ? l : r) = swings_[k].to.head<2>();
-      }
-      return Eigen::Vector2d(0.5 * (l + r) + Rot2(yaw_) * com_offset_);
-    };
-    const double ws = o_.weight_shift;
-    if (t <= swings_.front().t0) {
-      const Eigen::Vector2d m = mid_after(static_cast<size_t>(-1));
-      return m +
-             Ramp(t, swings_.front().t0 - ws, swings_.front().t0) * (swings_.front().stance - m);
-    }
-    for (size_t i = 0; i < swings_.size(); ++i) {
-      const Swing& s = swings_[i];
-      if (t <= s.t1) return s.stance;
-      const bool last = i + 1 == swings_.size();
-      const double next_t0 = last ? 1e18 : swings_[i + 1].t0;
-      if (t > next_t0) continue;
-      const Eigen::Vector2d next = last ? mid_after(i) : swings_[i + 1].stance;
-      if (last || next_t0 - s.t1 > 2 * ws + 1e-9) {
-        const Eigen::Vector2d m = mid_after(i);
-        if (t <= s.t1 + ws) return s.stance + Ramp(t, s.t1, s.t1 + ws) * (m - s.stance);
-        if (last || t <= next_t0 - ws) return m;
-        return m + Ramp(t, next_t0 - ws, next_t0) * (next - m);
-      }
-      return s.stance + Ramp(t, s.t1, next_t0) * (next - s.stance);
-    }
-    return mid_after(swings_.size() - 1);
-  }
-
-  // Sole site position of foot f at time t and whether it is in stance.
-  std::pair<Eigen::Vector3d, bool> FootAt(int f, double t) const {
-    Eigen::Vector3d p(init_feet_[f].x(), init_feet_[f].y(), sole_z_);
-    for (const Swing& s : swings_) {
-      if (s.foot != f) continue;
-      if (t >= s.t1) {
-        p = s.to;
-        continue;
-      }
-      if (t <= s.t0) break;
-      const double u = (t - s.t0) / (s.t1 - s.t0);
-      if (s.via.empty()) {
-        Eigen::Vector3d q = s.from + Ramp(u, 0, 1) * (s.to - s.from);
-        q.z() += s.height * std::sin(std::numbers::pi * u);
-        return {q, false};
-      }
-      std::vector<std::pair<double, Eigen::Vector3d>> pts = {{0.0, s.from}};
-      pts.insert(pts.end(), s.via.begin(), s.via.end());
-      pts.push_back({1.0, s.to});
-      for (size_t k = 1; k < pts.size(); ++k) {
-        if (u <= pts[k].first) {
-          const double a = pts[k - 1].first, b = pts[k].first;
-          const double w = s.linear_via && k == 2 ? (u - a) / (b - a) : Ramp(u, a, b);
-          return {pts[k - 1].second + w * (pts[k].second - pts[k - 1].second), false};
-        }
-      }
-      return {s.to, false};
-    }
-    return {p, true};
-  }
-
-  // Sole yaw offsets at the last swing's via points.
-  void SetViaYaw(std::vector<double> yaw) { swings_.back().via_yaw = std::move(yaw); }
-  // Sole yaw offset (rad, about the heading) of foot f at time t.
-  double FootYawAt(int f, double t) const {
-    for (const Swing& s : swings_) {
-      if (s.foot != f || t <= s.t0 || t >= s.t1 || s.via.empty()) continue;
-      const double u = (t - s.t0) / (s.t1 - s.t0);
-      std::vector<std::pair<double, double>> pts = {{0.0, 0.0}};
-      for (size_t k = 0; k < s.via.size(); ++k) pts.push_back({s.via[k].first, s.via_yaw[k]});
-      pts.push_back({1.0, 0.0});
-      for (size_t k = 1; k < pts.size(); ++k) {
-        if (u <= pts[k].first) {
-          return pts[k - 1].second +
-                 Ramp(u, pts[k - 1].first, pts[k].first) * (pts[k].second - pts[k - 1].second);
-        }
-      }
-    }
-    return 0.0;
-  }
-  // Names [t0, t1] for error messages (e.g. the sub-phases of a swing).
-  void Mark(const std::string& name, double t0, double t1) { phases_.push_back({name, t0, t1}); }
-  void SaveInitialFeet() { init_feet_[kLeft] = feet_[kLeft], init_feet_[kRight] = feet_[kRight]; }
-
- private:
-  void Begin(const std::string& name) { phases_.push_back({name, t_, t_}); }
-  void End() { phases_.back().t1 = t_; }
-
-  GaitOptions o_;
-  double yaw_, width_, sole_z_;
-  Eigen::Vector2d com_offset_;
-  Eigen::Vector2d feet_[2];
-  Eigen::Vector2d init_feet_[2];
-  double t_ = 0.0;
-  std::vector<Swing> swings_;
-  std::vector<Phase> phases_;
-};
-
-// What the script says about the box and the hands, per time, given the total CoM path.
-struct Channels {
-  Keys<double> crouch{0.0};  // m, CoM lowered
-  Keys<double> engage{0.0};  // 0: hands free, 1: hands on the box
-  Keys<double> lean{0.0};    // m, ZMP reference moved forward (towards the toes)
-  Keys<double> hinge{0.0};   // rad, pelvis pitched forward (bending from the hips)
-  // Box centre and yaw at time t (frame index k for the CoM path).
-  std::function<Eigen::Vector3d(double t, int k)> box_pos;
-  double box_yaw = 0.0;
-  // Palm points in the box frame (x along the heading, z up, from the centre).
-  Eigen::Vector3d palm_on_box[2];
-  // The faces' outward normals there (box frame): the palms come in and leave along them.
-  Eigen::Vector3d palm_normal[2] = {Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
-  // Airborne: the box's weight is on the hands at time t.
-  std::function<bool(double t)> carried = [](double) { return false; };
-  // 0..1: how much of the box's weight the robot's CoM balances (ramped over lift and lower).
-  Keys<double> load{0.0};
-};
-
-// The default pose's geometry.
-struct Nominal {
-  Eigen::VectorXd q0;
-  Eigen::Vector3d com;
-  Eigen::Vector2d com_offset;   // CoM xy - feet middle xy
-  Eigen::Vector3d palm_rel[2];  // palm - CoM (xy), palm z absolute
-  Eigen::Vector3d pelvis_rel;   // pelvis - CoM (xy), pelvis z absolute
-  double sole_z = 0, width = 0;
-  Eigen::Quaterniond sole_q[2];
-  Eigen::Quaterniond palm_q[2];
-  double robot_mass = 0;
-};
-
-Nominal MakeNominal(const robot::RobotModel& robot, const kinematics::WholeBodyIk& ik,
-                    const GaitOptions& gait) {
-  Nominal n;
-  n.q0 = robot.DefaultQpos();
-  n.com = ik.Com(n.q0);
-  const Eigen::Vector3d l = ik.SitePosition(n.q0, kSole[kLeft]);
-  const Eigen::Vector3d r = ik.SitePosition(n.q0, kSole[kRight]);
-  n.com_offset = n.com.head<2>() - 0.5 * (l + r).head<2>();
-  n.sole_z = 0.5 * (l.z() + r.z());
-  n.width = gait.step_width > 0 ? gait.step_width : (l - r).head<2>().norm();
-  for (int h = 0; h < 2; ++h) {
-    const Eigen::Vector3d p = ik.SitePosition(n.q0, kPalm[h]);
-    n.palm_rel[h] = Eigen::Vector3d(p.x() - n.com.x(), p.y() - n.com.y(), p.z());
-    n.sole_q[h] = ik.SiteOrientation(n.q0, kSole[h]);
-    n.palm_q[h] = ik.SiteOrientation(n.q0, kPalm[h]);
-  }
-  n.pelvis_rel = Eigen::Vector3d(n.q0[0] - n.com.x(), n.q0[1] - n.com.y(), n.q0[2]);
-  n.robot_mass = robot.TotalMass();
-  return n;
-}
-
-std::string PhaseAt(const std::vector<Phase>& phases, double t) {
-  for (const Phase& p : phases) {
-    if (t >= p.t0 - 1e-9 && t <= p.t1 + 1e-9) return p.name;
-  }
-  return phases.empty() ? "?" : phases.back().name;
-}
-
-struct Authored {
-  std::optional<Gait> gait;
-  Channels ch;
-  double duration = 0;
-};
-
-// The context shared by the task scripts.
-struct Context {
-  const tasks::Task& task;
-  const robot::RobotModel& robot;
-  const SeedOptions& o;
-  const Nominal& nominal;
-  tasks::BoxSpec box;
-  Eigen::VectorXd goal;
-  // Hand-off: correction of the presenting position (world xy) from the previous solve.
-  Eigen::Vector2d present_correction = Eigen::Vector2d::Zero();
-};
-
-// The total CoM path of a gait (preview control); filled by Synthesize before the box path is
-// queried.
-struct ComPath {
-  balance::Trajectory2 pos;
-  Eigen::Vector2d At(int k) const {
-    k = std::clamp(k, 0, static_cast<int>(pos.rows()) - 1);
-    return pos.row(k).transpose();
-  }
-};
-
-using ScriptFn = std::function<void(const Context&, Authored&, const ComPath&)>;
-
-Gait NewGait(const Context& c, const Eigen::Vector2d& centre, double yaw) {
-  Gait g(c.o.gait, centre, yaw, c.nominal.width, c.nominal.sole_z, c.nominal.com_offset);
-  g.SaveInitialFeet();
-  return g;
-}
-
-double HalfZ(const Context& c) { return 0.5 * c.box.size.z(); }
-
-// Bending over the box: the CoM lowered, the ZMP leaning towards the toes and the pelvis
-// pitched forward blend together to these values over [t, t + d].
-void BendTo(Channels& ch, double t, double d, double crouch, double lean, double hinge) {
-  ch.crouch.To(t, d, crouch);
-  ch.lean.To(t, d, lean);
-  ch.hinge.To(t, d, hinge);
-}
-
-void GraspPalms(const Context& c, Channels& ch) {
-  const double y = 0.5 * c.box.size.y() + c.o.body.hand_offset;
-  const double z = c.o.body.grasp_height - HalfZ(c);
-  ch.palm_on_box[kLeft] = Eigen::Vector3d(0, y, z);
-  ch.palm_on_box[kRight] = Eigen::Vector3d(0, -y, z);
-}
-
-// Push: the robot walks up behind the box (at the seed origin, its rear face towards the goal),
-// crouches, puts both palms on the rear face, walks to the goal pushing it (the box slides on
-// the floor along the straight line, following the robot's CoM progress), releases, stands.
-void PushScript(const Context& c, Authored& a, const ComPath& com) {
-  const auto& sc = c.o.script;
-  const Eigen::Vector2d origin = c.task.spec().seed.origin.value_or(Eigen::Vector2d(0.5, 0.0));
-  const Eigen::Vector2d goal = c.goal.head<2>();
-  const Eigen::Vector2d d = (goal - origin).normalized();
-  const double yaw = std::atan2(d.y(), d.x());
-  const double distance = (goal - origin).norm();
-  a.gait = NewGait(c, origin - (c.o.body.reach + sc.approach) * d, yaw);
-  Gait& g = *a.gait;
-  g.Stand(sc.stand, "stand");
-  if (sc.approach > 0) g.Walk(sc.approach * d, "approach");
-  const double t_reach = g.t();
-  g.Stand(sc.reach, "reach");
-  const double t_push = g.t();
-  g.Walk(distance * d, "push");
-  const double t_push_end = g.t();
-  g.Stand(sc.push_release, "release");
-  g.Stand(sc.settle, "settle");
-  a.duration = g.t();
-  Channels& ch = a.ch;
-  BendTo(ch, t_reach, sc.reach, c.o.body.push_crouch, c.o.body.lean, c.o.body.push_hinge);
-  BendTo(ch, t_push_end, sc.push_release, 0.0, 0.0, 0.0);
-  ch.engage.To(t_reach, sc.reach, 1.0);
-  ch.engage.To(t_push_end, sc.push_release, 0.0);
-  ch.box_yaw = yaw;
-  const double x = -(0.5 * c.box.size.x() + c.o.body.hand_offset);
-  const double z = c.o.body.push_height - HalfZ(c);
-  ch.palm_on_box[kLeft] = Eigen::Vector3d(x, c.o.body.push_spread, z);
-  ch.palm_on_box[kRight] = Eigen::Vector3d(x, -c.o.body.push_spread, z);
-  ch.palm_normal[kLeft] = ch.palm_normal[kRight] = -Eigen::Vector3d::UnitX();
-  const double fps = c.o.fps;
-  const Eigen::Vector3d start(origin.x(), origin.y(), HalfZ(c));
-  ch.box_pos = [=, &com](double t, int) {
-    const int k0 = static_cast<int>(std::lround(t_push * fps));
-    const int k = static_cast<int>(std::lround(std::min(t, t_push_end) * fps));
-    if (t <= t_push || com.pos.rows() == 0) return start;
-    const int k1 = static_cast<int>(std::lround(t_push_end * fps));
-    const double end = (com.At(k1) - com.At(k0)).dot(d);
-    const double s =
-        std::clamp((com.At(k) - com.At(k0)).dot(d) + Ramp(t, t_push, t_push_end) * (distance - end),
-                   0.0, distance);
-    return Eigen::Vector3d(start + s * Eigen::Vector3d(d.x(), d.y(), 0));
-  };
-}
-
-// Kick: the robot stands behind the box (right sole behind its centre, toe kick_standoff from
-// the rear face), shifts its weight to the left foot, swings the right foot back, strikes the
-// rear face with the inner side of the foot (toes out by kick_foot_yaw), follows through and
-// puts the foot back. The strike is sized by physics: a box that slides a distance D on a floor
-// of friction mu leaves at v0 = sqrt(2 mu g D) and stops after 2 D / v0 s, so the foot meets the
-// face at kick_speed_ratio x v0 (a cosine ramp from the backswing to kick_follow past the
-// contact), and the box path decelerates at mu g from v0 (what physics does if the foot
-// launches it at v0).
-void KickScript(const Context& c, Authored& a, const ComPath&) {
-  const auto& sc = c.o.script;
-  const Eigen::Vector2d origin = c.task.spec().seed.origin.value_or(Eigen::Vector2d(0.5, 0.0));
-  const Eigen::Vector2d goal = c.goal.head<2>();
-  const Eigen::Vector2d d = (goal - origin).normalized();
-  const Eigen::Vector2d lat(-d.y(), d.x());
-  const double yaw = std::atan2(d.y(), d.x());
-  const double distance = (goal - origin).norm();
-  if (!(c.box.friction > 0)) {
-    Fail("kick seed: the box's friction must be > 0 (the strike speed follows from it; got {})",
-         c.box.friction);
-  }
-  constexpr double kGravity = 9.81;
-  const double v0 = std::sqrt(2.0 * c.box.friction * kGravity * distance);  // launch speed
-  const double slide = v0 > 0 ? 2.0 * distance / v0 : 0.0;                  // s, until it stops
-  const double face = 0.5 * c.box.size.x();
-  const Eigen::Vector2d right_sole = origin - (face + sc.kick_standoff + kToe) * d;
-  a.gait = NewGait(c, right_sole + 0.5 * c.nominal.width * lat, yaw);
-  Gait& g = *a.gait;
-  g.Stand(sc.stand + c.o.gait.weight_shift, "stand");
-  const Eigen::Vector3d start(right_sole.x(), right_sole.y(), c.nominal.sole_z);
-  const Eigen::Vector3d d3(d.x(), d.y(), 0);
-  const Eigen::Vector3d back = start - sc.kick_backswing * d3 + Eigen::Vector3d(0, 0, 0.08);
-  // The sole site where the foot (turned toes-out by kick_foot_yaw) first touches the rear
-  // face: its foremost corner along d lies kToe cos(yaw) + half_width sin(yaw) ahead of the
-  // site. Then the end of the follow-through.
-  const double half_width = 0.035;  // sole half width (configs/robots/g1_29dof_robot.xml)
-  const double reach = kToe * std::cos(sc.kick_foot_yaw) + half_width * std::sin(sc.kick_foot_yaw);
-  const Eigen::Vector3d contact(origin.x() - (face + reach) * d.x(),
-                                origin.y() - (face + reach) * d.y(),
-                                c.nominal.sole_z + sc.kick_height);
-  const Eigen::Vector3d through = contact + sc.kick_follow * d3;
-  // On the cosine ramp back -> through, the contact is at ramp value f (its share of the way
-  // along d), reached at u_c with speed (pi / 2) sin(pi u_c) L / T: T follows from the speed.
-  const double length = (through - back).norm();
-  const double f = std::clamp((contact - back).dot(d3) / (through - back).dot(d3), 0.01, 0.99);
-  const double u_c = std::acos(1.0 - 2.0 * f) / std::numbers::pi;
-  const double v_foot = sc.kick_speed_ratio * v0;
-  const double strike =
-      std::max(0.05, 0.5 * std::numbers::pi * std::sin(std::numbers::pi * u_c) * length / v_foot);
-  const double swing = sc.kick_back + strike + sc.kick_return;
-  const double u_back = sc.kick_back / swing;
-  const double u_strike = (sc.kick_back + strike) / swing;
-  const double t_swing = g.t();
-  g.AddSwing(kRight, right_sole, swing, 0.0, {{u_back, back}, {u_strike, through}}, false);
-  g.SetViaYaw({-sc.kick_foot_yaw, -sc.kick_foot_yaw});
-  const double t_hit = t_swing + sc.kick_back + u_c * strike;
-  g.Mark("kick back", t_swing, t_swing + sc.kick_back);
-  g.Mark("kick strike", t_swing + sc.kick_back, t_swing + sc.kick_back + strike);
-  g.Mark("kick return", t_swing + sc.kick_back + strike, g.t());
-  g.Stand(std::max(sc.settle, slide - (g.t() - t_hit) + 0.5), "settle");
-  a.duration = g.t();
-  Channels& ch = a.ch;
-  ch.box_yaw = yaw;
-  const Eigen::Vector3d box0(origin.x(), origin.y(), HalfZ(c));
-  ch.box_pos = [=](double t, int) {
-    if (t <= t_hit || slide <= 0) return box0;
-    const double u = std::min((t - t_hit) / slide, 1.0);
-    const double s = distance * (1.0 - (1.0 - u) * (1.0 - u));
-    return Eigen::Vector3d(box0 + s * d3);
-  };
-}
-
-// The opening of the scripts that pick the box up from the floor (pick-and-place, hand-off):
-// the robot at the origin facing +x, the box `reach + approach` ahead; stand, approach, reach,
-// grip. Returns the box's floor position (xy) and the reach and lift start times.
-struct PickUp {
-  Eigen::Vector2d box;
-  double t_reach = 0, t_lift = 0;
-};
-
-PickUp BeginPickUp(const Context& c, Authored& a) {
-  const auto& sc = c.o.script;
-  PickUp p;
-  p.box = Eigen::Vector2d(c.o.body.reach + sc.approach, 0.0);
-  a.gait = NewGait(c, Eigen::Vector2d::Zero(), 0.0);
-  Gait& g = *a.gait;
-  g.Stand(sc.stand, "stand");
-  if (sc.approach > 0) g.Walk(Eigen::Vector2d(sc.approach, 0), "approach");
-  p.t_reach = g.t();
-  g.Stand(sc.reach, "reach");
-  g.Stand(sc.grip, "grip");
-  p.t_lift = g.t();
-  return p;
-}
-
-// Pick-and-place: the robot walks up to the box, crouches, palms on the side faces, lifts it,
-// carries it by the goal displacement (sideways steps at the start heading), puts it down,
-// releases and stands up.
-void PickPlaceScript(const Context& c, Authored& a, const ComPath& com) {
-  const auto& sc = c.o.script;
-  const auto& b = c.o.body;
-  const Eigen::Vector2d disp = c.goal.head<2>();  // start heading = world x
-  const PickUp pick = BeginPickUp(c, a);
-  const Eigen::Vector2d p0 = pick.box;
-  const double t_reach = pick.t_reach, t_lift = pick.t_lift;
-  Gait& g = *a.gait;
-  // The carry walk starts `carry_overlap` before the lift ends (its first weight shift while the
-  // box still rises) and the lowering starts as long before the walk ends.
-  const double overlap = std::min({sc.carry_overlap, sc.lift, sc.lower});
-  g.Stand(sc.lift - overlap, "lift");
-  const double t_carry = g.t();
-  g.Walk(disp, "carry");
-  const double t_walked = g.t();
-  const double t_lower = std::max(t_carry, t_walked - overlap);
-  g.Stand(sc.lower - (t_walked - t_lower), "lower");
-  const double t_release = g.t();
-  g.Stand(sc.release, "release");
-  g.Stand(sc.settle, "settle");
-  a.duration = g.t();
-  Channels& ch = a.ch;
-  BendTo(ch, t_reach, sc.reach, b.crouch, b.lean, b.hinge);
-  BendTo(ch, t_lift, sc.lift, 0.03, 0.0, 0.0);
-  BendTo(ch, t_lower, sc.lower, b.crouch, b.lean, b.hinge);
-  BendTo(ch, t_release, sc.release, 0.0, 0.0, 0.0);
-  ch.engage.To(t_reach, sc.reach, 1.0);
-  ch.engage.To(t_release, sc.release, 0.0);
-  GraspPalms(c, ch);
-  const double fps = c.o.fps;
-  const Eigen::Vector3d rest(p0.x(), p0.y(), HalfZ(c));
-  const Eigen::Vector3d up(b.carry_reach - b.reach, 0.0, b.carry_height - HalfZ(c));
-  ch.box_pos = [=, &com](double t, int) {
-    Eigen::Vector3d p =
-        rest + Ramp(t, t_lift, t_lift + sc.lift) * up - Ramp(t, t_lower, t_release) * up;
-    if (t > t_carry && com.pos.rows() > 0) {
-      const int k0 = static_cast<int>(std::lround(t_carry * fps));
-      const int k = static_cast<int>(std::lround(std::min(t, t_walked) * fps));
-      const int k1 = static_cast<int>(std::lround(t_walked * fps));
-      // The CoM's progress, corrected smoothly so that the carry ends exactly at the goal
-      // displacement (the CoM may still lag the last footstep by millimetres).
-      const Eigen::Vector2d dc = com.At(k) - com.At(k0);
-      const Eigen::Vector2d end = com.At(k1) - com.At(k0);
-      p.head<2>() += dc + Ramp(t, t_carry, t_walked) * (disp - end);
-    }
-    return p;
-  };
-  ch.carried = [=](double t) { return t > t_lift && t < t_release; };
-  ch.load.To(t_lift, sc.lift, 1.0);
-  ch.load.To(t_lower, sc.lower, 0.0);
-}
-
-// Hand-off: the robot walks up to the box, crouches, palms on the side faces, lifts it and
-// presents it at the goal height and horizontal distance from the pelvis, held to the end.
-void HandoffScript(const Context& c, Authored& a, const ComPath& com) {
-  const auto& sc = c.o.script;
-  const auto& b = c.o.body;
-  const double height = c.goal[0], distance = c.goal[1];
-  const PickUp pick = BeginPickUp(c, a);
-  const Eigen::Vector2d p0 = pick.box;
-  const double t_reach = pick.t_reach, t_lift = pick.t_lift;
-  Gait& g = *a.gait;
-  g.Stand(sc.lift, "lift");
-  const double t_present = g.t();
-  g.Stand(sc.present_hold, "present");
-  a.duration = g.t();
-  Channels& ch = a.ch;
-  BendTo(ch, t_reach, sc.reach, b.crouch, b.lean, b.hinge);
-  BendTo(ch, t_lift, sc.lift, 0.0, 0.0, 0.0);
-  ch.engage.To(t_reach, sc.reach, 1.0);
-  GraspPalms(c, ch);
-  const Eigen::Vector3d rest(p0.x(), p0.y(), HalfZ(c));
-  const int last = static_cast<int>(std::lround(a.duration * c.o.fps));
-  const Eigen::Vector2d correction = c.present_correction;
-  const Eigen::Vector3d pelvis_rel = c.nominal.pelvis_rel;
-  ch.box_pos = [=, &com](double t, int) {
-    Eigen::Vector2d pelvis = com.At(last) + pelvis_rel.head<2>();
-    const Eigen::Vector3d present(pelvis.x() + distance + correction.x(),
-                                  pelvis.y() + correction.y(), height);
-    // The box rises first and comes in towards the body later (present_rise of the lift), so
-    // that a box presented close to the chest clears the thighs on its way up.
-    const double t_in = t_lift + sc.present_rise * (t_present - t_lift);
-    const Eigen::Vector3d d = present - rest;
-    const double up = Ramp(t, t_lift, t_present), in = Ramp(t, t_in, t_present);
-    return Eigen::Vector3d(rest + Eigen::Vector3d(in * d.x(), in * d.y(), up * d.z()));
-  };
-  ch.carried = [=](double t) { return t > t_lift; };
-  ch.load.To(t_lift, sc.lift, 1.0);
-}
-
-ScriptFn FindScript(const std::string& task) {
-  if (task == "push") return PushScript;
-  if (task == "kick") return KickScript;
-  if (task == "pick_place") return PickPlaceScript;
-  if (task == "handoff") return HandoffScript;
-  Fail("dart seeds: task '{}' has no seed script; the tasks with seeds are {}", task,
-       fmt::join(SeedTaskNames(), ", "));
-}
 
 struct Synthesized {
   motion::Clip clip;
@@ -649,12 +43,13 @@ std::string GoalText(const Eigen::VectorXd& g) {
   return fmt::format("({})", fmt::join(v, ", "));
 }
 
-Synthesized Synthesize(const Context& c, const ScriptFn& script, const std::string& seed_name) {
+Synthesized Synthesize(const ScriptContext& c, const SeedScript& script,
+                       const std::string& seed_name) {
   const SeedOptions& o = c.o;
   const Nominal& n = c.nominal;
   Authored a;
   ComPath com;
-  script(c, a, com);
+  script.author(c, a, com);
   const Gait& g = *a.gait;
   const int frames = static_cast<int>(std::lround(a.duration * o.fps)) + 1;
   const double dt = 1.0 / o.fps;
@@ -902,25 +297,16 @@ motion::Clip Finish(const tasks::Task& task, const robot::RobotModel& robot,
 
 }  // namespace
 
-const std::vector<std::string>& SeedTaskNames() {
-  static const std::vector<std::string> names(kSeedTasks.begin(), kSeedTasks.end());
-  return names;
-}
-
 std::vector<Eigen::VectorXd> DefaultSeedGoals(const tasks::Task& task, const SeedOptions& o) {
+  const SeedScript& script = FindSeedScript(task.name());
   std::vector<Eigen::VectorXd> goals;
-  const std::string& name = task.name();
-  if (name == "handoff") {
-    for (const auto& p : o.goals.handoff) goals.push_back(Eigen::Vector2d(p.x(), p.y()));
+  const std::vector<Eigen::Vector2d>& pairs = o.goals.Of(task.name());
+  if (script.goal_form == GoalForm::kHeightDistance) {
+    for (const auto& p : pairs) goals.push_back(Eigen::Vector2d(p.x(), p.y()));
     return goals;
   }
-  const std::vector<Eigen::Vector2d>* polar = nullptr;
-  if (name == "push") polar = &o.goals.push;
-  if (name == "kick") polar = &o.goals.kick;
-  if (name == "pick_place") polar = &o.goals.pick_place;
-  if (polar == nullptr) FindScript(name);  // throws
   const Eigen::Vector2d origin = task.spec().seed.origin.value_or(Eigen::Vector2d::Zero());
-  for (const auto& p : *polar) {
+  for (const auto& p : pairs) {
     const double a = p.y() * std::numbers::pi / 180.0;
     goals.push_back(Eigen::Vector2d(origin + p.x() * Eigen::Vector2d(std::cos(a), std::sin(a))));
   }
@@ -958,7 +344,7 @@ Seed MakeSeed(const tasks::Task& task, const Eigen::VectorXd& goal, const robot:
               const SeedOptions& shared_options, int index) {
   const auto start = std::chrono::steady_clock::now();
   const SeedOptions options = shared_options.ForTask(task.name());
-  const ScriptFn script = FindScript(task.name());
+  const SeedScript& script = FindSeedScript(task.name());
   RequireSeedGoal(task, goal);
   if (!task.spec().box) Fail("task {}: has no box; seeds need one", task.name());
   Seed seed;
@@ -967,33 +353,16 @@ Seed MakeSeed(const tasks::Task& task, const Eigen::VectorXd& goal, const robot:
   seed.goal = goal;
   const kinematics::WholeBodyIk ik(robot);
   const Nominal nominal = MakeNominal(robot, ik, options.gait);
-  Context c{task, robot, options, nominal, *task.spec().box, goal, Eigen::Vector2d::Zero()};
-  const int iterations = task.name() == "handoff" ? options.goal_iterations : 1;
+  ScriptContext c{task, robot, options, nominal, *task.spec().box, goal, Eigen::Vector2d::Zero()};
+  const std::unique_ptr<GoalCorrection> correction =
+      script.correction ? script.correction() : nullptr;
+  const int iterations = correction ? options.goal_iterations : 1;
   motion::Clip clip;
-  // Hand-off: the presenting point moves along the pelvis -> box line until the distance is
-  // the goal's (secant steps on the scalar correction; the pelvis moves with the box, so the
-  // distance does not follow the correction one to one).
-  double corr = 0.0, prev_corr = 0.0, prev_err = 0.0;
-  Eigen::Vector2d u = Eigen::Vector2d::UnitX();
   for (int it = 0; it < iterations; ++it) {
-    c.present_correction = corr * u;
     const Synthesized s = Synthesize(c, script, seed.name);
     clip = Finish(task, robot, options, s);
     seed.ik_iterations = it + 1;
-    if (task.name() != "handoff") break;
-    const int last = clip.frames() - 1;
-    const Eigen::Vector2d pelvis = clip.RootPos(last).head<2>();
-    const Eigen::Vector2d box = clip.ObjectPos(last).head<2>();
-    if (it == 0) u = (box - pelvis).normalized();
-    const double err = goal[1] - (box - pelvis).norm();
-    if (std::abs(err) < 0.25 * options.goal_tolerance) break;
-    double next = corr + 0.5 * err;
-    if (it > 0 && std::abs(err - prev_err) > 1e-6) {
-      next = corr - err * (corr - prev_corr) / (err - prev_err);
-    }
-    prev_corr = corr;
-    prev_err = err;
-    corr = std::clamp(next, -0.3, 0.3);
+    if (!correction || correction->Next(clip, goal, options, it, c)) break;
   }
   clip.metadata["seed"] = seed.name;
   clip.metadata["goal"] = GoalText(goal);

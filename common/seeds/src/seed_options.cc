@@ -6,6 +6,7 @@
 
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
+#include "dart/seeds/seed_scripts.h"
 
 namespace dart::seeds {
 namespace {
@@ -23,12 +24,6 @@ std::vector<Eigen::Vector2d> ReadPairs(const Config& s, const std::string& a, co
   }
   std::vector<Eigen::Vector2d> out;
   for (size_t i = 0; i < x.size(); ++i) out.emplace_back(x[i], y[i]);
-  return out;
-}
-
-std::vector<Eigen::Vector2d> Polar(std::initializer_list<std::pair<double, double>> v) {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& [d, a] : v) out.emplace_back(d, a);
   return out;
 }
 
@@ -104,10 +99,9 @@ void ReadScript(const Config& s, ScriptOptions& sc) {
 
 SeedOptions SeedOptions::FromConfig(const Config& section) {
   SeedOptions o;
-  o.goals.push = Polar({{1.0, 20.0}, {1.33, -30.0}, {1.67, 10.0}, {2.0, -15.0}});
-  o.goals.kick = o.goals.push;
-  o.goals.pick_place = o.goals.push;
-  o.goals.handoff = Polar({{0.95, 0.35}, {1.05, 0.4}});
+  for (const SeedScript& script : SeedScriptRegistry()) {
+    o.goals.by_task[script.task] = script.default_goals;
+  }
 
   o.fps = section.GetDouble("fps", o.fps, Range::Between(10, 1000));
   o.filter = section.GetBool("filter", o.filter);
@@ -151,13 +145,13 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   // (kTaskDefaults), then the section's tasks.<task> keys; both win over the shared keys.
   const Config tasks = section.Section("tasks", true);
   for (const std::string& name : tasks.Keys()) {
-    if (std::find(kSeedTasks.begin(), kSeedTasks.end(), name) == kSeedTasks.end()) {
+    if (std::ranges::find(SeedTaskNames(), name) == SeedTaskNames().end()) {
       Fail("{}: tasks.{}: not a seed task (expected one of {})", tasks.file(), name,
-           fmt::join(kSeedTasks, ", "));
+           fmt::join(SeedTaskNames(), ", "));
     }
   }
   const Config builtin = Config::Parse(kTaskDefaults, "<built-in seed task defaults>");
-  for (const char* name : kSeedTasks) {
+  for (const std::string& name : SeedTaskNames()) {
     TaskPhases phases{o.gait, o.body, o.script};
     for (const Config* c : {&builtin, &tasks}) {
       const Config t = c->Section(name, true);
@@ -169,14 +163,20 @@ SeedOptions SeedOptions::FromConfig(const Config& section) {
   }
 
   const Config d = section.Section("goals", true);
-  o.goals.push = ReadPairs(d.Section("push", true), "distance", "angle_deg", o.goals.push);
-  o.goals.kick = ReadPairs(d.Section("kick", true), "distance", "angle_deg", o.goals.kick);
-  o.goals.pick_place =
-      ReadPairs(d.Section("pick_place", true), "distance", "angle_deg", o.goals.pick_place);
-  o.goals.handoff = ReadPairs(d.Section("handoff", true), "height", "distance", o.goals.handoff);
+  for (const SeedScript& script : SeedScriptRegistry()) {
+    const auto [a, b] = GoalKeys(script.goal_form);
+    auto& pairs = o.goals.by_task[script.task];
+    pairs = ReadPairs(d.Section(script.task, true), a, b, pairs);
+  }
 
   section.CheckNoUnknownKeys();
   return o;
+}
+
+const std::vector<Eigen::Vector2d>& DefaultGoals::Of(const std::string& task) const {
+  static const std::vector<Eigen::Vector2d> kNone;
+  const auto it = by_task.find(task);
+  return it == by_task.end() ? kNone : it->second;
 }
 
 SeedOptions SeedOptions::ForTask(const std::string& task) const {

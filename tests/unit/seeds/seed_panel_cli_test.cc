@@ -45,7 +45,7 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
   // builds.
   const double measured[] = {0.792, 0.816, 0.624, 0.602};
   const double duration[] = {2.74, 2.74, 2.92, 2.92};
-  int completed = 0, elite = 0;
+  int completed = 0, elite = 0, reached = 0;
   for (size_t i = 0; i < j["rows"].size(); ++i) {
     const nlohmann::json& row = j["rows"][i];
     ASSERT_FALSE(row.contains("error")) << row.dump();
@@ -54,6 +54,15 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
     EXPECT_TRUE(row["completed"].get<bool>()) << row.dump();
     completed += row["completed"].get<bool>() ? 1 : 0;
     elite += row["elite"].get<bool>() ? 1 : 0;
+    // The kick's distances from the seed origin: the requested one, and the one the box went in
+    // physics (measured 2026-12-17: 101-103 % of the requested; bound 85-115 %).
+    const double requested = row["requested_distance_m"].get<double>();
+    EXPECT_NEAR(requested, i < 2 ? 1.2 : 1.8, 1e-9) << row.dump();
+    EXPECT_NEAR(row["achieved_distance_m"].get<double>() / requested, 1.0, 0.15) << row.dump();
+    reached += row["reached"].get<bool>() ? 1 : 0;
+    EXPECT_EQ(row["reached"].get<bool>(),
+              row["completed"].get<bool>() && row["goal_error"].get<double>() <= 0.2)
+        << row.dump();
   }
   // Goals in the kick's world axes: the seed origin (0.5, 0) + distance (cos a, sin a).
   EXPECT_NEAR(j["rows"][0]["goal"][0].get<double>(), 0.5 + 1.2 * std::cos(-20 * M_PI / 180), 1e-9);
@@ -63,6 +72,8 @@ TEST(SeedPanelCli, MakesAndTracksEveryGoalOfTheGrid) {
   EXPECT_EQ(s["made"], 4);
   EXPECT_EQ(s["completed"], completed);
   EXPECT_EQ(s["elite"], elite);
+  EXPECT_EQ(s["reached"], reached);
+  EXPECT_EQ(s["tolerance"], 0.2);
   // The clips and the report are written.
   EXPECT_EQ(nlohmann::json::parse(ReadText(out / "panel.json"))["summary"], s);
   ASSERT_TRUE(fs::exists(out / "panel.png"));

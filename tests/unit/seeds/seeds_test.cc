@@ -15,6 +15,7 @@
 #include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_check.h"
 #include "dart/seeds/seed_maker.h"
+#include "dart/seeds/seed_scripts.h"
 #include "dart/tasks/task_registry.h"
 
 namespace dart::seeds {
@@ -171,6 +172,38 @@ TEST(Seeds, TaskOverridesRejectUnknownTasksAndKeys) {
   const std::string value =
       ErrorOf([] { OptionsWith("tasks: {push: {script: {reach: 0.01}}}\n"); });
   EXPECT_NE(value.find(">= 0.05 s"), std::string::npos) << value;
+}
+
+// The registry: every script authors a registered task, its built-in goals lie in the task's
+// seed range, configs/seeds reads goals.<task> with the keys of the script's goal form, and an
+// unknown name gets the nearest one.
+TEST(Seeds, ScriptRegistryCoversTheSeedTasks) {
+  const std::vector<std::string> tasks_known = tasks::TaskNames();
+  ASSERT_EQ(SeedScriptRegistry().size(), 4u);
+  for (const SeedScript& script : SeedScriptRegistry()) {
+    EXPECT_NE(std::find(tasks_known.begin(), tasks_known.end(), script.task), tasks_known.end())
+        << script.task;
+    EXPECT_NE(script.author, nullptr) << script.task;
+    EXPECT_EQ(&FindSeedScript(script.task), &script);
+    const auto task = tasks::LoadTask(script.task);
+    const std::vector<Eigen::VectorXd> goals = DefaultSeedGoals(*task, OptionsWith(""));
+    EXPECT_EQ(goals.size(), script.default_goals.size()) << script.task;
+    for (const auto& g : goals) EXPECT_NO_THROW(RequireSeedGoal(*task, g)) << script.task;
+  }
+  EXPECT_EQ(SeedTaskNames(), (std::vector<std::string>{"push", "kick", "handoff", "pick_place"}));
+  EXPECT_NE(FindSeedScript("handoff").correction, nullptr);  // the presenting-distance re-solve
+  const SeedOptions o = OptionsWith(
+      "goals: {handoff: {height: [1.0], distance: [0.38]}, kick: {distance: [1.5], angle_deg: "
+      "[0]}}\n");
+  ASSERT_EQ(o.goals.Of("handoff").size(), 1u);
+  EXPECT_EQ(o.goals.Of("handoff")[0], Eigen::Vector2d(1.0, 0.38));
+  EXPECT_EQ(o.goals.Of("kick")[0], Eigen::Vector2d(1.5, 0.0));
+  EXPECT_EQ(o.goals.Of("push").size(), 4u);  // the built-in ones
+  const std::string wrong_keys =
+      ErrorOf([] { OptionsWith("goals: {handoff: {distance: [0.4], angle_deg: [0]}}\n"); });
+  EXPECT_NE(wrong_keys.find("goals.handoff.height"), std::string::npos) << wrong_keys;
+  const std::string near = ErrorOf([] { FindSeedScript("kik"); });
+  EXPECT_NE(near.find("did you mean 'kick'"), std::string::npos) << near;
 }
 
 TEST(Seeds, UnknownTaskIsAnError) {

@@ -23,6 +23,7 @@
 #include "dart/motion/clip.h"
 #include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_options.h"
+#include "dart/seeds/seed_scripts.h"
 #include "dart/tasks/task.h"
 
 namespace dart::seeds {
@@ -36,9 +37,6 @@ struct Seed {
   int ik_iterations = 0;     // hand-off goal corrections used
   double wall_s = 0.0;
 };
-
-// The tasks with seed scripts: push, kick, handoff, pick_place.
-const std::vector<std::string>& SeedTaskNames();
 
 // The default goals of a task (options.goals) in the task's goal coordinates: push and kick
 // world x, y = seed origin + distance (cos a, sin a); pick_place displacement = distance (cos a,

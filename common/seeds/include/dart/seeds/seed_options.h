@@ -101,13 +101,14 @@ struct ScriptOptions {
   double kick_follow = 0.2;        // m, the strike goes on this far past the contact point
 };
 
-// The default seed goals: per task a list (push, kick, pick_place: distance from the seed
-// origin (m) and angle (deg, 0 = the x axis / start heading); handoff: height and distance).
+// The default seed goals: per seed task a list of pairs in the form its script declares
+// (dart/seeds/seed_scripts.h: push, kick, pick_place: distance from the seed origin (m) and angle
+// (deg, 0 = the x axis / start heading); handoff: height and distance).
 struct DefaultGoals {
-  std::vector<Eigen::Vector2d> push, kick, pick_place, handoff;
+  std::map<std::string, std::vector<Eigen::Vector2d>> by_task;
+  // The task's pairs (empty for a task without any).
+  const std::vector<Eigen::Vector2d>& Of(const std::string& task) const;
 };
-
-inline constexpr std::array<const char*, 4> kSeedTasks = {"push", "kick", "handoff", "pick_place"};
 
 // A task's gait, body and script: the shared ones with the task's overrides applied.
 struct TaskPhases {
