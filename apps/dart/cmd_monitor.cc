@@ -22,6 +22,7 @@ struct MonitorArgs {
   int domain = -1;
   std::string profile = "default";
   bool once = false;
+  bool watch = false;
   bool json = false;
   double window_s = 2.0;
   double duration_s = 0.0;
@@ -70,7 +71,12 @@ void AddMonitorCommand(CLI::App& app) {
   cmd->add_option("--profile", args->profile,
                   "DDS profile: default, loopback, discovery_server or FILE.xml[#name]")
       ->capture_default_str();
-  cmd->add_flag("--once", args->once, "Listen for --window seconds, print once and exit");
+  auto* once =
+      cmd->add_flag("--once", args->once, "Listen for --window seconds, print once and exit");
+  cmd->add_flag("--watch", args->watch,
+                "Keep a live terminal view, redrawn every second until Ctrl-C or --duration "
+                "(what the monitor does without --once)")
+      ->excludes(once);
   cmd->add_flag("--json", args->json, "Print one JSON object per refresh");
   cmd->add_option("--window", args->window_s, "Discovery window of --once, seconds")
       ->capture_default_str()

@@ -67,6 +67,11 @@ void EchoService::Answer(const dart::msg::EvalJob& job) {
   const auto& clip = job.clip();
   result.clip_duration_s(clip.fps() > 0 ? clip.num_frames() / static_cast<double>(clip.fps()) : 0);
   result.achieved_goal(job.goal());
+  // The payload of an elite candidate's result: the rollout and the reference it tracked.
+  if (clip.num_frames() > 0) {
+    result.rollout().push_back(clip);
+    result.reference().push_back(clip);
+  }
   result.error("echo: not evaluated");
   try {
     results_->Write(result);

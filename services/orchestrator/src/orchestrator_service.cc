@@ -2,17 +2,10 @@
 
 #include <fmt/format.h>
 
-#include "dart/archive/clip_import.h"
 #include "dart/core/error.h"
 #include "dart/core/log.h"
-#include "dart/core/paths.h"
 #include "dart/dds/topics.h"
-#include "dart/motion/clip_io.h"
-#include "dart/robot/robot_model.h"
-#include "dart/seeds/seed_set.h"
-#include "dart/tasks/task_registry.h"
-#include "dart/wire/clip_message.h"
-#include "dart/wire/result_message.h"
+#include "dart/orchestrator/seed_jobs.h"
 
 namespace dart::orchestrator {
 namespace {
@@ -314,26 +307,6 @@ void OrchestratorService::SaveProgress(double step_s) {
   PublishState();
 }
 
-dart::msg::EvalJob OrchestratorService::Job(const std::string& job_id, const motion::Clip& clip,
-                                            const std::string& tracker_config) const {
-  dart::msg::EvalJob job;
-  job.job_id(job_id);
-  job.run_name(options_.run_name);
-  job.task(options_.task);
-  job.tracker(options_.tracker);
-  job.tracker_config(tracker_config);
-  job.tau_f(options_.tau_f);
-  job.generator_version(run_.generator_version);
-  job.generation(0);
-  job.iteration(0);
-  job.goal(archive::MetadataGoal(clip));
-  job.zone(dart::msg::GoalZone::ZONE_NONE);
-  job.source(dart::msg::ClipSource::SOURCE_SEED);
-  job.issued_ns(dds::NowNs());
-  job.clip(wire::ToMessage(clip));
-  return job;
-}
-
 void OrchestratorService::DispatchAll(const std::string& what) {
   const bool done = WaitFor([this] { return node_->Done(); }, 1e12);
   const dispatch::DispatchCounts c = node_->Counts();
@@ -349,51 +322,20 @@ void OrchestratorService::DispatchAll(const std::string& what) {
 void OrchestratorService::Seed() {
   WaitWhilePaused();
   SetPhase(Phase::PHASE_SEEDING, "seeding the archive");
-  const std::unique_ptr<tasks::Task> task = tasks::LoadTask(options_.task);
-  const robot::RobotModel robot = robot::RobotModel::Load();
-  struct Kinematic {
-    motion::Clip clip;
-    std::string tracker_config;
-  };
-  std::vector<Kinematic> kinematic;
-  std::vector<motion::Clip> dynamic;
+  const SeedMessages seeds = LoadSeeds(options_, run_.generator_version);
   if (options_.authored_seeds) {
-    const seeds::SeedSet set = seeds::EnsureDefaultSeedSet(
-        options_.task, seeds::SeedOptions::Load(ConfigPath(options_.seeds_config).string()),
-        options_.run_dir / "seeds");
-    spdlog::info("orchestrator {}: {} {} seeds ({})", id(), set.files.size(), options_.task,
-                 set.reused ? "reused" : "authored");
-    for (const auto& f : set.files)
-      kinematic.push_back({motion::ReadClip(f), options_.tracker_config});
-  }
-  for (const SeedFile& f : options_.seed_files) {
-    motion::Clip clip = motion::ImportClip(f.file, f.import, robot.model());
-    clip.metadata["source"] = f.file.filename().string();
-    clip.metadata["task"] = options_.task;
-    if (f.feasible == Feasibility::kDynamic) {
-      dynamic.push_back(std::move(clip));
-    } else {
-      kinematic.push_back(
-          {std::move(clip), f.tracker_config.empty() ? options_.tracker_config : f.tracker_config});
-    }
+    spdlog::info("orchestrator {}: {} {} seeds ({})", id(), seeds.authored, options_.task,
+                 seeds.reused ? "reused" : "authored");
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     elite_acks_ = 0;
+    // Dynamically feasible seeds (DF): archived as they are, each its own rollout.
+    for (const auto& m : seeds.dynamic) imports_pending_.insert(m.job_id().to_string());
   }
-  // Dynamically feasible seeds (DF): archived as they are, each its own rollout.
-  std::vector<dart::msg::EvalResult> imports;
-  for (const motion::Clip& clip : dynamic) {
-    const archive::ResultRecord r = archive::ImportedRecord(*task, clip);
-    imports.push_back(wire::ToMessage(r, archive::EliteSource::kImported, &clip, nullptr));
-    std::lock_guard<std::mutex> lock(mutex_);
-    imports_pending_.insert(r.job_id);
-  }
-  // Kinematically feasible seeds (KF): rolled out, archived when F >= tau_f. The job id comes
-  // from the clip's content, so a restarted seeding finds the results it already has.
-  for (const Kinematic& k : kinematic) {
-    node_->Submit(Job(archive::ClipJobId("seed", options_.task, k.clip), k.clip, k.tracker_config));
-  }
+  const std::vector<dart::msg::EvalResult>& imports = seeds.dynamic;
+  // Kinematically feasible seeds (KF): rolled out, archived when F >= tau_f.
+  for (const dart::msg::EvalJob& job : seeds.kinematic) node_->Submit(job);
   auto send_imports = [&] {
     for (const auto& m : imports) {
       {
@@ -411,13 +353,14 @@ void OrchestratorService::Seed() {
       send_imports();
     }
   }
-  DispatchAll(fmt::format("seeds ({} kinematic, {} dynamic)", kinematic.size(), dynamic.size()));
+  DispatchAll(fmt::format("seeds ({} kinematic, {} dynamic)", seeds.kinematic.size(),
+                          seeds.dynamic.size()));
   std::lock_guard<std::mutex> lock(mutex_);
   if (elite_acks_ == 0) {
     Fail(
         "none of the {} seeds of {} became an elite (tau_f {}): nothing to train the "
         "generator on",
-        kinematic.size() + dynamic.size(), options_.task, options_.tau_f);
+        seeds.kinematic.size() + seeds.dynamic.size(), options_.task, options_.tau_f);
   }
   spdlog::info("orchestrator {}: {} seed elites", id(), elite_acks_);
 }
@@ -590,8 +533,10 @@ void OrchestratorService::Run() {
     for (int g = run_.next_generation; g < options_.generations; ++g) {
       for (int k = run_.next_iteration; k < options_.iterations; ++k) {
         Iteration(g, k);
-        const uint32_t v =
-            Train(dart::msg::ModelKind::MODEL_GENERATOR, false, options_.train_steps, g, k);
+        // Without retraining (steps_per_iteration 0, the one-shot baseline) the model stays.
+        const uint32_t v = options_.train_steps > 0 ? Train(dart::msg::ModelKind::MODEL_GENERATOR,
+                                                            false, options_.train_steps, g, k)
+                                                    : run_.generator_version;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           run_.generator_version = v;

@@ -115,7 +115,7 @@ PipelineOptions PipelineOptions::FromConfig(const Config& cfg) {
   o.pretrain_steps =
       static_cast<int>(gen.GetInt("pretrain_steps", 200, Range::Between(1, 10'000'000)));
   o.train_steps =
-      static_cast<int>(gen.GetInt("steps_per_iteration", 50, Range::Between(1, 10'000'000)));
+      static_cast<int>(gen.GetInt("steps_per_iteration", 50, Range::Between(0, 10'000'000)));
   o.generator_batch = static_cast<int>(gen.GetInt("batch", 8, Range::Between(1, 4096)));
   if (gen.Has("max_frames")) {
     o.generator.sample.max_frames =

@@ -3,6 +3,7 @@
 // internal errors. Checked on the real binary, and on the rule itself with a command that fails
 // the way a bug would. Numeric flags reject NaN, infinities and values outside their range.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -90,6 +91,7 @@ TEST(CliFlags, NumbersAreCheckedBeforeAnyWork) {
   ExpectExit("feasibility " + demo + " --mu nan", 1, {"--mu"});
   ExpectExit("render " + demo + " -o x.png --width 0", 1, {"--width"});
   ExpectExit("monitor --once --window nan", 1, {"--window"});
+  ExpectExit("monitor --watch --once", 1, {"--watch"});
   ExpectExit("serve echo --domain 300 --duration 0.1", 1, {"--domain"});
   ExpectExit("seeds panel --task kick --angles=0,nan", 1, {"--angles"});
   ExpectExit("seeds make --task kick --goal 1.0,nan -o sm", 1, {"--goal", "not a finite number"});
@@ -105,6 +107,22 @@ TEST(CliFlags, DomainFromTheEnvironmentIsCheckedBeforeAnyWork) {
   ExpectExit(run, 1, {"DART_DOMAIN='7x'"}, "DART_DOMAIN=7x");
   EXPECT_FALSE(fs::exists(Dir() / "runs_domain"));  // refused before the run folder existed
   ExpectExit("monitor --once --window 0.1", 1, {"DART_DOMAIN='abc'"}, "DART_DOMAIN=abc");
+}
+
+// `dart monitor --watch`: the live view, redrawn (the terminal cleared) every second until
+// --duration, on this test's own domain where nothing runs.
+TEST(CliMonitor, WatchRedrawsTheLiveViewUntilTheDuration) {
+  const std::string env = "DART_DOMAIN=" + std::to_string(getpid() % 200 + 10);
+  for (const char* view : {"", " --pipeline"}) {
+    const Result r = Dart(std::string("monitor --watch --duration 2.5") + view, env);
+    EXPECT_EQ(r.code, 0) << view << r.err;
+    size_t redraws = 0;
+    for (size_t at = r.out.find("\033[2J"); at != std::string::npos;
+         at = r.out.find("\033[2J", at + 1)) {
+      ++redraws;
+    }
+    EXPECT_GE(redraws, 2u) << view << r.out;
+  }
 }
 
 // The rule itself, in-process: a command that throws what a bug throws exits 2.

@@ -7,30 +7,14 @@
 #include <cmath>
 
 #include "dart/archive_service/archive_keeper.h"
+#include "dart/test_support/synthetic_clip.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/wire/result_message.h"
 
 namespace dart::archive_service {
 namespace {
 
-// A pick-and-place rollout whose box moves by (dx, dy) in the start heading frame.
-motion::Clip Carry(double dx, double dy, int frames = 60) {
-  motion::Clip c;
-  c.fps = 50;
-  c.root_pos = motion::RowMatrix::Zero(frames, 3);
-  c.root_quat = motion::RowMatrix::Zero(frames, 4);
-  c.joint_pos = motion::RowMatrix::Zero(frames, 29);
-  c.object_pos = motion::RowMatrix::Zero(frames, 3);
-  c.object_quat = motion::RowMatrix::Zero(frames, 4);
-  for (int t = 0; t < frames; ++t) {
-    const double s = static_cast<double>(t) / (frames - 1);
-    c.root_pos.row(t) << s * dx, s * dy, 0.78;
-    c.root_quat(t, 0) = 1;
-    c.object_pos.row(t) << 0.5 + s * dx, s * dy, 0.2 + 0.3 * std::sin(M_PI * s);
-    c.object_quat(t, 0) = 1;
-  }
-  return c;
-}
+motion::Clip Carry(double dx, double dy) { return test_support::CarryClip(dx, dy, 60); }
 
 wire::ResultWithClips Result(const std::string& job, double fitness, double dx, double dy,
                              bool with_clips = true, const std::string& worker = "w0") {

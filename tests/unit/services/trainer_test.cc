@@ -17,6 +17,7 @@
 #include "dart/generator_service/generator_service.h"
 #include "dart/report/run_report.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/test_support/synthetic_clip.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/test_support/test_domain.h"
 #include "dart/trainer/trainer_service.h"
@@ -33,23 +34,7 @@ using std::chrono::seconds;
 
 // A pick-and-place rollout carrying the box by (dx, dy), with some arm motion.
 motion::Clip Carry(double dx, double dy, int frames = 80) {
-  motion::Clip c;
-  c.fps = 50;
-  c.root_pos = motion::RowMatrix::Zero(frames, 3);
-  c.root_quat = motion::RowMatrix::Zero(frames, 4);
-  c.joint_pos = motion::RowMatrix::Zero(frames, 29);
-  c.object_pos = motion::RowMatrix::Zero(frames, 3);
-  c.object_quat = motion::RowMatrix::Zero(frames, 4);
-  for (int t = 0; t < frames; ++t) {
-    const double s = static_cast<double>(t) / (frames - 1);
-    c.root_pos.row(t) << s * dx, s * dy, 0.78;
-    c.root_quat(t, 0) = 1;
-    for (int j = 0; j < 29; ++j) c.joint_pos(t, j) = 0.2 * std::sin(0.1 * t + j);
-    c.object_pos.row(t) << 0.5 + s * dx, s * dy, 0.2 + 0.3 * std::sin(M_PI * s);
-    c.object_quat(t, 0) = 1;
-  }
-  c.metadata["task"] = "pick_place";
-  return c;
+  return test_support::CarryClip(dx, dy, frames, /*arm_motion=*/true);
 }
 
 // An archive in `run_dir` with elites carrying the box by each displacement, fitness given.

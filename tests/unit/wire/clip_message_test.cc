@@ -11,6 +11,7 @@
 #include "dart/motion/clip_io.h"
 #include "dart/test_support/expect_error.h"
 #include "dart/test_support/shared_data.h"
+#include "dart/test_support/synthetic_clip.h"
 #include "dart/test_support/test_domain.h"
 #include "evalPubSubTypes.h"
 
@@ -19,56 +20,13 @@ namespace {
 
 using test_support::ExpectError;
 
-// Values that float32 holds exactly (multiples of 2^-10), unit quaternions, an object, contacts.
-motion::Clip MakeClip(int frames, bool object, bool contacts) {
-  motion::Clip clip;
-  clip.fps = 50;
-  clip.root_pos.resize(frames, 3);
-  clip.root_quat.resize(frames, 4);
-  clip.joint_pos.resize(frames, 29);
-  for (int t = 0; t < frames; ++t) {
-    clip.root_pos.row(t) << t / 1024.0, -t / 512.0, 0.75;
-    clip.root_quat.row(t) << 1, 0, 0, 0;
-    if (t % 2 == 1) clip.root_quat.row(t) << 0, 0, 0, 1;  // yaw 180 degrees
-    for (int j = 0; j < 29; ++j) clip.joint_pos(t, j) = ((t * 29 + j) % 200 - 100) / 256.0;
-  }
-  if (object) {
-    clip.object_pos.resize(frames, 3);
-    clip.object_quat.resize(frames, 4);
-    for (int t = 0; t < frames; ++t) {
-      clip.object_pos.row(t) << 0.5 + t / 2048.0, 0.25, 0.125;
-      clip.object_quat.row(t) << 0, 1, 0, 0;
-    }
-    clip.metadata["object_size"] = "0.32 0.3 0.3";
-  }
-  if (contacts) {
-    clip.contact_names = {"left_foot", "right_foot", "left_hand", "right_hand"};
-    clip.contacts.resize(frames, 4);
-    for (int t = 0; t < frames; ++t) {
-      for (int c = 0; c < 4; ++c) clip.contacts(t, c) = (t + c) % 3 == 0 ? 1 : 0;
-    }
-  }
-  clip.metadata["task"] = "pick_place";
-  clip.metadata["goal"] = "(1.5, -0.25)";
-  return clip;
-}
-
-void ExpectSameClip(const motion::Clip& a, const motion::Clip& b) {
-  EXPECT_EQ(a.fps, b.fps);
-  EXPECT_EQ(a.root_pos, b.root_pos);
-  EXPECT_EQ(a.root_quat, b.root_quat);
-  EXPECT_EQ(a.joint_pos, b.joint_pos);
-  EXPECT_EQ(a.object_pos, b.object_pos);
-  EXPECT_EQ(a.object_quat, b.object_quat);
-  EXPECT_EQ(a.contacts, b.contacts);
-  EXPECT_EQ(a.contact_names, b.contact_names);
-  EXPECT_EQ(a.metadata, b.metadata);
-}
+using test_support::ExpectSameClip;
+using test_support::TestClip;
 
 TEST(ClipMessage, RoundTripKeepsEveryArrayAndTheMetadata) {
   for (const bool object : {false, true}) {
     for (const bool contacts : {false, true}) {
-      const motion::Clip clip = MakeClip(37, object, contacts);
+      const motion::Clip clip = TestClip(37, object, contacts);
       const dart::msg::MotionClip m = ToMessage(clip);
       EXPECT_EQ(m.num_frames(), 37u);
       EXPECT_EQ(m.num_joints(), 29u);
@@ -97,7 +55,7 @@ TEST(ClipMessage, SharedDemoComesBackWithinFloat32) {
 }
 
 TEST(ClipMessage, RejectsMessagesThatDoNotHoldWhatTheyClaim) {
-  const dart::msg::MotionClip good = ToMessage(MakeClip(10, true, true));
+  const dart::msg::MotionClip good = ToMessage(TestClip(10, true, true));
   auto bad = [&](const std::function<void(dart::msg::MotionClip&)>& edit,
                  const std::vector<std::string>& fragments) {
     dart::msg::MotionClip m = good;
@@ -138,7 +96,7 @@ TEST(ClipMessage, LongClipCrossesDdsIntact) {
                                                    dds::TopicClass::kWork);
   ASSERT_TRUE(pub.WaitForReaders(1, std::chrono::milliseconds(10000)));
 
-  const motion::Clip clip = MakeClip(1500, true, true);
+  const motion::Clip clip = TestClip(1500, true, true);
   dart::msg::EvalJob job;
   job.job_id("run/g0/i0/e0/c1");
   job.worker_id("evaluator-0");

@@ -4,7 +4,9 @@
 //   heartbeat: only publishes its ServiceStatus.
 //   echo:      a stand-in evaluator: answers every EvalJob addressed to it (or to nobody) with
 //              an EvalResult that evaluates nothing (fitness 0, error "echo: not evaluated",
-//              achieved goal = the job's goal); counts jobs_received / results_sent.
+//              achieved goal = the job's goal) that carries the job's clip back as its rollout
+//              and its reference (the two clips of an elite candidate's result); counts
+//              jobs_received / results_sent.
 //   probe:     a stand-in dispatcher: sends an EvalJob (with a small clip) to `target` every
 //              period and counts jobs_sent / results_received for its own jobs.
 #pragma once

@@ -80,8 +80,6 @@ class OrchestratorService : public dds::Service {
   void PublishState();
   void SaveProgress(double step_s);  // completed-step bookkeeping + PublishState
   uint64_t NextRequestId();
-  dart::msg::EvalJob Job(const std::string& job_id, const motion::Clip& clip,
-                         const std::string& tracker_config) const;
 
   void OnCandidate(const dart::msg::EvalJob& job);
   void OnAck(const dart::msg::EvalAck& ack);

@@ -49,7 +49,7 @@ struct PipelineOptions {
   // Generator and trainer.
   generator::GeneratorOptions generator;
   int pretrain_steps = 200;
-  int train_steps = 50;     // per iteration, warm started
+  int train_steps = 50;     // per iteration, warm started; 0: no retraining (the baseline)
   int generator_batch = 8;  // candidates per batched generation
   int max_per_bin = 4;      // training set balancing
 
