@@ -17,3 +17,14 @@ target_link_libraries(generator_bench PRIVATE dart::generator dart::robot benchm
 
 add_executable(curriculum_bench curriculum_bench.cc)
 target_link_libraries(curriculum_bench PRIVATE dart::curriculum dart::tasks benchmark::benchmark dart_warnings)
+
+# The evaluator pool over DDS (embedded, 1 and 2 `dart serve evaluator` processes) and the
+# generator service's candidate rate, on configs/pipeline/default.yaml.
+add_executable(pool_bench pool_bench.cc)
+target_link_libraries(pool_bench PRIVATE dart::service_orchestrator dart::service_generator
+                                         dart::dispatch dart::wire dart::generator dart::robot
+                                         dart::tasks dart::motion dart::core fmt::fmt
+                                         benchmark::benchmark dart_warnings)
+target_compile_definitions(pool_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}"
+                                              DART_BIN="${CMAKE_BINARY_DIR}/bin/dart")
+add_dependencies(pool_bench dart)
