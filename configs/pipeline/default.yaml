@@ -1,6 +1,6 @@
 # The main job (`dart run`, README): the loop of Algorithm 1 on pick-and-place from the project's
-# own four authored seeds, meant for about 15 minutes on 2 cores (docs/pipeline.md says what has
-# been measured). docs/configuration.md documents every key; `dart run --set key=value` overrides
+# own four authored seeds, meant for about 15 minutes on 2 cores (measured: 25 min on a loaded
+# 2-core machine, 608 s of CPU time; docs/pipeline.md). docs/configuration.md documents every key; `dart run --set key=value` overrides
 # one.
 run:
   name: pick_place

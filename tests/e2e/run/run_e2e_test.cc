@@ -1,70 +1,45 @@
 // `dart run` on configs/pipeline/ci.yaml, embedded, into a temporary run folder on its own DDS
 // domain, checked against the run's archive: every job issued is accounted for exactly once,
 // every elite passes the elite rule in its bin, coverage grows beyond the seeds', the report is
-// there.
+// there. And the one-shot baseline (configs/pipeline/baseline_ci.yaml): trained once, its goals
+// drawn over the whole goal space.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "dart/archive/archive.h"
 #include "dart/archive/task_settings.h"
+#include "dart/curriculum/distance_field.h"
 #include "dart/report/coverage_history.h"
+#include "dart/test_support/run_dart.h"
 #include "dart/test_support/temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using dart::test_support::DartResult;
+using dart::test_support::ReadText;
 
 int Domain() { return static_cast<int>(getpid() % 90) + 30; }
 
-TEST(DartRun, CiLoopAccountsForEveryJobAndGrowsCoverage) {
-  const fs::path dir = dart::test_support::MakeTempDir("run_e2e");
-  const fs::path log = dir / "dart_run.log";
-  const std::string command =
-      std::string(DART_BIN) + " run -c " + DART_SOURCE_DIR +
-      "/configs/pipeline/ci.yaml --no-progress --set run.dir=" + dir.string() +
-      " --set dds.domain=" + std::to_string(Domain()) + " > " + log.string() + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << Read(log);
-  const fs::path run = dir / "ci";
-  const dart::archive::Archive archive = dart::archive::Archive::Open(run / "archive.sqlite");
-  EXPECT_EQ(archive.IntegrityCheck(), "ok");
+// `dart run` of configs/pipeline/<config>.yaml into `dir`, on this test's own domain.
+DartResult RunLoop(const std::string& config, const fs::path& dir) {
+  return dart::test_support::RunDart(DART_BIN,
+                                     "run -c " + std::string(DART_SOURCE_DIR) +
+                                         "/configs/pipeline/" + config +
+                                         ".yaml --no-progress --set run.dir=" + dir.string() +
+                                         " --set dds.domain=" + std::to_string(Domain()),
+                                     dir);
+}
 
-  // Every job issued has exactly one result: the kick seeds (content ids) and 2 iterations x 6
-  // candidates (<run>/g0/i<k>/e1/c<n>).
-  const auto results = archive.Results();
-  std::map<std::string, int> per_job;
-  int seeds = 0;
-  for (const auto& r : results) {
-    ++per_job[r.job_id];
-    seeds += r.job_id.rfind("seed:", 0) == 0;
-  }
-  for (const auto& [id, n] : per_job) EXPECT_EQ(n, 1) << id;
-  EXPECT_EQ(seeds, 4);
-  for (int k = 0; k < 2; ++k) {
-    for (int c = 0; c < 6; ++c) {
-      char id[64];
-      std::snprintf(id, sizeof(id), "ci/g0/i%d/e1/c%04d", k, c);
-      EXPECT_EQ(per_job.count(id), 1u) << id;
-    }
-  }
-  EXPECT_EQ(results.size(), 16u);
-
-  // Every elite passed the rule: fitness >= tau_f, and its achieved goal lies in its bin.
-  const auto settings = dart::archive::LoadTaskSettings(archive, "kick");
+// Every elite passed the rule: fitness >= tau_f, and its achieved goal lies in its bin.
+void ExpectElitesPassTheRule(const dart::archive::Archive& archive, const std::string& task) {
+  const auto settings = dart::archive::LoadTaskSettings(archive, task);
   ASSERT_TRUE(settings.has_value());
   const dart::tasks::BinGrid grid = settings->Grid();
   const auto elites = archive.Elites();
@@ -77,6 +52,47 @@ TEST(DartRun, CiLoopAccountsForEveryJobAndGrowsCoverage) {
                                                  static_cast<Eigen::Index>(e.goal.size()));
     EXPECT_EQ(grid.BinIndex(goal), e.bin) << e.job_id;
   }
+}
+
+// The report's Table I columns of the task: coverage, mean elite fitness x 1e-3, stability.
+void PrintTableI(const std::string& what, const fs::path& run, const std::string& task) {
+  const nlohmann::json m =
+      nlohmann::json::parse(ReadText(run / "report" / "metrics.json"))["tasks"][task];
+  std::printf("%s: %lld results, %lld elites, coverage %.4f %%, fitness x1e-3 %s, stability %s\n",
+              what.c_str(), static_cast<long long>(m["results"].get<int64_t>()),
+              static_cast<long long>(m["elites"].get<int64_t>()), m["coverage_pct"].get<double>(),
+              m["average_elite_fitness_e3"].dump().c_str(), m["object_stability"].dump().c_str());
+}
+
+TEST(DartRun, CiLoopAccountsForEveryJobAndGrowsCoverage) {
+  const fs::path dir = dart::test_support::MakeTempDir("run_e2e");
+  const DartResult r = RunLoop("ci", dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const fs::path run = dir / "ci";
+  const dart::archive::Archive archive = dart::archive::Archive::Open(run / "archive.sqlite");
+  EXPECT_EQ(archive.IntegrityCheck(), "ok");
+
+  // Every job issued has exactly one result: the kick seeds (content ids) and 2 iterations x 6
+  // candidates (<run>/g0/i<k>/e1/c<n>).
+  const auto results = archive.Results();
+  std::map<std::string, int> per_job;
+  int seeds = 0;
+  for (const auto& result : results) {
+    ++per_job[result.job_id];
+    seeds += result.job_id.rfind("seed:", 0) == 0;
+  }
+  for (const auto& [id, n] : per_job) EXPECT_EQ(n, 1) << id;
+  EXPECT_EQ(seeds, 4);
+  for (int k = 0; k < 2; ++k) {
+    for (int c = 0; c < 6; ++c) {
+      char id[64];
+      std::snprintf(id, sizeof(id), "ci/g0/i%d/e1/c%04d", k, c);
+      EXPECT_EQ(per_job.count(id), 1u) << id;
+    }
+  }
+  EXPECT_EQ(results.size(), 16u);
+
+  ExpectElitesPassTheRule(archive, "kick");
 
   // Coverage after the loop against the seeds' alone (the seeds are the first elites).
   const dart::report::CoverageHistory h = dart::report::ReplayCoverage(archive, "kick");
@@ -90,31 +106,67 @@ TEST(DartRun, CiLoopAccountsForEveryJobAndGrowsCoverage) {
 
   // The report, rebuilt after every iteration and at the end.
   EXPECT_TRUE(fs::exists(run / "report" / "coverage.png"));
-  const nlohmann::json metrics = nlohmann::json::parse(Read(run / "report" / "metrics.json"));
+  const nlohmann::json metrics = nlohmann::json::parse(ReadText(run / "report" / "metrics.json"));
   EXPECT_TRUE(metrics.contains("tasks")) << metrics.dump(2);
+  PrintTableI("loop (ci.yaml)", run, "kick");
   EXPECT_TRUE(fs::exists(run / "logs" / "run.log"));
   EXPECT_TRUE(fs::exists(run / "checkpoints" / "generator_v3.pt"));  // pretraining + 2 iterations
   EXPECT_TRUE(fs::exists(run / "config.yaml"));
   // A second `dart run` of the same run name refuses; --resume of a finished run says so.
-  const std::string again =
-      std::string(DART_BIN) + " run -c " + DART_SOURCE_DIR +
-      "/configs/pipeline/ci.yaml --no-progress --set run.dir=" + dir.string() + " > " +
-      (dir / "again.log").string() + " 2>&1";
-  EXPECT_NE(std::system(again.c_str()), 0);
-  EXPECT_NE(Read(dir / "again.log").find("--resume"), std::string::npos) << Read(dir / "again.log");
+  const DartResult again = RunLoop("ci", dir);
+  EXPECT_NE(again.code, 0);
+  EXPECT_NE((again.out + again.err).find("--resume"), std::string::npos) << again.out << again.err;
+}
+
+// The Hierarchical Diffusion + RL baseline at ci size: pretrained once on the seed elites, no
+// retraining, one draw of 12 candidates (ci.yaml's 2 x 6) over the whole goal space.
+TEST(DartRun, BaselineTrainsOnceAndDrawsOverTheWholeGoalSpace) {
+  const fs::path dir = dart::test_support::MakeTempDir("run_e2e_baseline");
+  const DartResult r = RunLoop("baseline_ci", dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const fs::path run = dir / "ci_baseline";
+  const dart::archive::Archive archive = dart::archive::Archive::Open(run / "archive.sqlite");
+  std::map<std::string, int> per_job;
+  std::map<std::string, int> zones;  // of the candidates' requested goals
+  for (const auto& result : archive.Results()) {
+    ++per_job[result.job_id];
+    if (result.job_id.rfind("seed:", 0) == 0) continue;
+    zones[result.zone ? dart::curriculum::ToString(*result.zone) : "none"]++;
+  }
+  for (const auto& [id, n] : per_job) EXPECT_EQ(n, 1) << id;
+  for (int c = 0; c < 12; ++c) {
+    char id[64];
+    std::snprintf(id, sizeof(id), "ci_baseline/g0/i0/e1/c%04d", c);
+    EXPECT_EQ(per_job.count(id), 1u) << id;
+  }
+  EXPECT_EQ(per_job.size(), 16u);
+  ExpectElitesPassTheRule(archive, "kick");
+  // Trained once: the pretraining's checkpoint and no other.
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "generator_v1.pt"));
+  EXPECT_FALSE(fs::exists(run / "checkpoints" / "generator_v2.pt"));
+  const dart::report::CoverageHistory h = dart::report::ReplayCoverage(archive, "kick");
+  ASSERT_GT(h.seeds.size(), 0u);
+  std::printf("baseline: coverage seeds alone %.4f %%, after %.4f %% (%lld elites); zones",
+              100 * h.points[h.seeds.size() - 1].coverage, 100 * h.counts.Coverage(),
+              static_cast<long long>(h.elites));
+  for (const auto& [zone, n] : zones) std::printf(" %s %d", zone.c_str(), n);
+  std::printf("\n");
+  // Over the whole goal space nearly every goal lies far from the seeds (frontier zone): 12 of 12
+  // measured.
+  EXPECT_GE(zones["frontier"], 9);
+  ASSERT_TRUE(fs::exists(run / "report" / "metrics.json"));
+  PrintTableI("baseline (baseline_ci.yaml)", run, "kick");
 }
 
 // A typo in the pipeline config stops the job before it does anything, naming the key.
 TEST(DartRun, UnknownKeyIsReportedWithTheNearestKey) {
   const fs::path dir = dart::test_support::MakeTempDir("run_e2e_bad");
-  const fs::path log = dir / "log";
-  const std::string command = std::string(DART_BIN) +
-                              " run --set dds.profle=loopback --set run.dir=/nonexistent-dart > " +
-                              log.string() + " 2>&1";
-  EXPECT_EQ(std::system(command.c_str()) >> 8, 1);
-  EXPECT_NE(Read(log).find("unknown key 'dds.profle'; did you mean 'dds.profile'?"),
+  const DartResult r = dart::test_support::RunDart(
+      DART_BIN, "run --set dds.profle=loopback --set run.dir=/nonexistent-dart", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE((r.out + r.err).find("unknown key 'dds.profle'; did you mean 'dds.profile'?"),
             std::string::npos)
-      << Read(log);
+      << r.out << r.err;
   EXPECT_FALSE(fs::exists("/nonexistent-dart"));
 }
 

@@ -4,13 +4,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "dart/test_support/run_dart.h"
+#include "dart/test_support/temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -22,14 +23,14 @@ nlohmann::json ReadJson(const fs::path& path) {
 }
 
 TEST(SeedsEvaluate, WritesEveryStage) {
-  const fs::path dir = fs::temp_directory_path() / ("dart_seeds_e2e_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = dart::test_support::MakeTempDir("seeds_e2e");
   const int domain = static_cast<int>(getpid() % 90) + 30;
-  const std::string command =
-      std::string(DART_BIN) + " seeds evaluate --set run.name=e2e --set run.dir=" + dir.string() +
-      " --set dds.domain=" + std::to_string(domain) + " --set 'authored_seeds.tasks=[kick]'" +
-      " > " + (dir.string() + ".log") + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir.string() << ".log";
+  const dart::test_support::DartResult r = dart::test_support::RunDart(
+      DART_BIN,
+      "seeds evaluate --set run.name=e2e --set run.dir=" + dir.string() +
+          " --set dds.domain=" + std::to_string(domain) + " --set 'authored_seeds.tasks=[kick]'",
+      dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
 
   const fs::path run = dir / "e2e";
   const nlohmann::json metrics = ReadJson(run / "report" / "metrics.json");
@@ -84,8 +85,6 @@ TEST(SeedsEvaluate, WritesEveryStage) {
   }
   EXPECT_TRUE(jobs && results) << graph.dump(2);
   EXPECT_TRUE(fs::exists(run / "logs" / "run.log"));
-  fs::remove_all(dir);
-  fs::remove(dir.string() + ".log");
 }
 
 }  // namespace
