@@ -149,6 +149,12 @@ std::shared_ptr<dds::Participant> Side(const std::string& name) {
   return dds::testing::LoopbackParticipant(name);
 }
 
+// Configures `service` on a participant of its own (as its own process would be) and activates it.
+void Start(dds::Service& service, const std::string& side) {
+  service.Configure(Side(side));
+  service.Activate();
+}
+
 dart::msg::EvalJob Job(int i) {
   dart::msg::EvalJob job;
   job.job_id("run/g0/i0/e0/c" + std::to_string(i));
@@ -176,13 +182,10 @@ bool WaitFor(Pred pred, milliseconds timeout) {
 
 TEST(DispatcherNode, TwoWorkersEveryJobRetiredOnce) {
   TestArchive archive("archive-t1");
-  archive.Configure(Side("archive"));
-  archive.Activate();
+  Start(archive, "archive");
   TestWorker a("eval-a", 2, milliseconds(30)), b("eval-b", 2, milliseconds(30));
-  a.Configure(Side("a"));
-  a.Activate();
-  b.Configure(Side("b"));
-  b.Activate();
+  Start(a, "a");
+  Start(b, "b");
   DispatcherNode node(Side("dispatcher"), Options("orchestrator-t1"));
   ASSERT_TRUE(node.WaitForWorkers(2, seconds(15)));
   const int n = 40;
@@ -204,13 +207,10 @@ TEST(DispatcherNode, TwoWorkersEveryJobRetiredOnce) {
 
 TEST(DispatcherNode, AWorkerThatStopsIsReplacedWithTheNextAttempt) {
   TestArchive archive("archive-t2");
-  archive.Configure(Side("archive"));
-  archive.Activate();
+  Start(archive, "archive");
   TestWorker a("eval-a2", 2, milliseconds(200)), b("eval-b2", 1, milliseconds(20));
-  a.Configure(Side("a"));
-  a.Activate();
-  b.Configure(Side("b"));
-  b.Activate();
+  Start(a, "a");
+  Start(b, "b");
   DispatcherNode node(Side("dispatcher"), Options("orchestrator-t2"));
   ASSERT_TRUE(node.WaitForWorkers(2, seconds(15)));
   const int n = 12;
@@ -242,8 +242,7 @@ TEST(DispatcherNode, ResultsLostWhileTheArchiveIsDownAreReissued) {
   archive->Configure(Side("archive"));
   archive->Activate();
   TestWorker a("eval-a3", 2, milliseconds(100));
-  a.Configure(Side("a"));
-  a.Activate();
+  Start(a, "a");
   DispatcherNode node(Side("dispatcher"), Options("orchestrator-t3"));
   ASSERT_TRUE(node.WaitForWorkers(1, seconds(15)));
   const int n = 10;
@@ -272,11 +271,9 @@ TEST(DispatcherNode, ResultsLostWhileTheArchiveIsDownAreReissued) {
 
 TEST(DispatcherNode, AJobOutOfAttemptsIsRecordedAsFailedWithItsReason) {
   TestArchive archive("archive-t4");
-  archive.Configure(Side("archive"));
-  archive.Activate();
+  Start(archive, "archive");
   TestWorker a("eval-a4", 1, milliseconds(10));
-  a.Configure(Side("a"));
-  a.Activate();
+  Start(a, "a");
   a.Hang();  // takes jobs, never answers
   DispatcherNodeOptions options = Options("orchestrator-t4");
   options.dispatch.max_attempts = 2;

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <random>
 #include <set>
+#include <utility>
 
 #include "dart/core/error.h"
 #include "dart/test_support/expect_error.h"
@@ -34,6 +36,11 @@ class DispatcherTest : public ::testing::Test {
   void Worker(const std::string& id, uint32_t free, uint32_t busy = 0, bool active = true) {
     d_.OnWorkerStatus({.id = id, .active = active, .free_slots = free, .busy_slots = busy}, now_);
   }
+  // Workers with their free slots, active, and the archive live.
+  void Live(std::initializer_list<std::pair<const char*, uint32_t>> workers) {
+    for (const auto& [id, free] : workers) Worker(id, free);
+    d_.OnArchiveStatus("archive", true, now_);
+  }
   void Heartbeat() {  // every worker and the archive report again
     for (const auto& w : d_.Workers(now_)) {
       if (w.alive) Worker(w.id, static_cast<uint32_t>(w.capacity));
@@ -59,9 +66,7 @@ class DispatcherTest : public ::testing::Test {
 
 TEST_F(DispatcherTest, AssignsFifoUpToEachWorkersSlots) {
   AddJobs(5);
-  Worker("a", 2);
-  Worker("b", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 2}, {"b", 1}});
   const auto step = d_.Poll(now_);
   ASSERT_EQ(step.assignments.size(), 3u);
   EXPECT_EQ(step.assignments[0].job_id, "j0");
@@ -96,8 +101,7 @@ TEST_F(DispatcherTest, InactiveWorkersAndUnknownCapacityGetNothing) {
 
 TEST_F(DispatcherTest, ResultFreesTheSlotAndTheAckRetires) {
   AddJobs(3);
-  Worker("a", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}});
   ASSERT_EQ(d_.Poll(now_).assignments.size(), 1u);
   d_.OnResult("j0", "a", 0, now_);
   EXPECT_EQ(d_.State("j0"), JobState::kAwaitingAck);
@@ -123,9 +127,7 @@ TEST_F(DispatcherTest, ResultFreesTheSlotAndTheAckRetires) {
 
 TEST_F(DispatcherTest, LostWorkersJobsGoToAnotherWithTheNextAttempt) {
   AddJobs(2);
-  Worker("a", 2);
-  Worker("b", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 2}, {"b", 1}});
   const auto first = d_.Poll(now_);
   EXPECT_EQ(PerWorker(first.assignments), (std::map<std::string, int>{{"a", 2}}));
   d_.OnWorkerLost("a", "lost liveliness", now_);
@@ -147,9 +149,7 @@ TEST_F(DispatcherTest, LostWorkersJobsGoToAnotherWithTheNextAttempt) {
 
 TEST_F(DispatcherTest, AWorkerNotHeardForTheLeaseIsLost) {
   AddJobs(1);
-  Worker("a", 1);
-  Worker("b", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}, {"b", 1}});
   const auto first = d_.Poll(now_);
   ASSERT_EQ(first.assignments.size(), 1u);
   const std::string assignee = first.assignments[0].worker;
@@ -171,8 +171,7 @@ TEST_F(DispatcherTest, AWorkerNotHeardForTheLeaseIsLost) {
 
 TEST_F(DispatcherTest, FinalizedWorkerIsLostAtOnce) {
   AddJobs(1);
-  Worker("a", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}});
   ASSERT_EQ(d_.Poll(now_).assignments.size(), 1u);
   d_.OnWorkerStatus({.id = "a", .finalized = true}, now_);
   EXPECT_EQ(d_.State("j0"), JobState::kQueued);
@@ -181,9 +180,7 @@ TEST_F(DispatcherTest, FinalizedWorkerIsLostAtOnce) {
 
 TEST_F(DispatcherTest, DeadlineGrowsWithTheClipAndReassigns) {
   AddJobs(1, /*clip_s=*/5.0);  // deadline 10 + 2 x 5 = 20 s
-  Worker("a", 1);
-  Worker("b", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}, {"b", 1}});
   const std::string first = d_.Poll(now_).assignments.at(0).worker;
   Advance(19.5);
   Heartbeat();
@@ -246,8 +243,7 @@ TEST_F(DispatcherTest, AFailingJobWhoseLateResultWasStoredIsRetired) {
 
 TEST_F(DispatcherTest, ResultsLostWithTheArchiveAreReissuedWithoutAStrike) {
   AddJobs(2);
-  Worker("a", 2);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 2}});
   ASSERT_EQ(d_.Poll(now_).assignments.size(), 2u);
   d_.OnResult("j0", "a", 0, now_);
   d_.OnArchiveLost("archive", now_);
@@ -270,8 +266,7 @@ TEST_F(DispatcherTest, ResultsLostWithTheArchiveAreReissuedWithoutAStrike) {
 
 TEST_F(DispatcherTest, AnArchiveNotHeardForTheLeaseCountsAsDown) {
   AddJobs(1);
-  Worker("a", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}});
   EXPECT_TRUE(d_.ArchiveAlive(now_));
   Advance(3.5);
   Worker("a", 1);
@@ -281,8 +276,7 @@ TEST_F(DispatcherTest, AnArchiveNotHeardForTheLeaseCountsAsDown) {
 
 TEST_F(DispatcherTest, MissingAckIsAStrike) {
   AddJobs(1);
-  Worker("a", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}});
   ASSERT_EQ(d_.Poll(now_).assignments.size(), 1u);
   d_.OnResult("j0", "a", 0, now_);
   Advance(5.5);
@@ -295,9 +289,7 @@ TEST_F(DispatcherTest, MissingAckIsAStrike) {
 
 TEST_F(DispatcherTest, ALateResultFromAStaleAttemptCounts) {
   AddJobs(1);
-  Worker("a", 1);
-  Worker("b", 1);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 1}, {"b", 1}});
   const std::string first = d_.Poll(now_).assignments.at(0).worker;
   d_.OnWorkerLost(first, "lost liveliness", now_);
   const auto second = d_.Poll(now_).assignments.at(0);
@@ -326,8 +318,7 @@ TEST_F(DispatcherTest, AJobThatCannotRunIsFailedThroughItsRecord) {
 
 TEST_F(DispatcherTest, WorkersReportTheAgeOfTheirOldestJob) {
   AddJobs(2);
-  Worker("a", 2);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 2}});
   ASSERT_EQ(d_.Poll(now_).assignments.size(), 2u);
   Advance(1.5);
   Worker("a", 2);
@@ -340,8 +331,7 @@ TEST_F(DispatcherTest, WorkersReportTheAgeOfTheirOldestJob) {
 
 TEST_F(DispatcherTest, PausedAssignsNothingNew) {
   AddJobs(2);
-  Worker("a", 2);
-  d_.OnArchiveStatus("archive", true, now_);
+  Live({{"a", 2}});
   d_.SetPaused(true);
   EXPECT_TRUE(d_.Poll(now_).assignments.empty());
   d_.SetPaused(false);
