@@ -14,6 +14,10 @@ dart_test(seed_tracking_test
   DEPS dart::seeds dart::tracking dart::fitness dart::tasks dart::core
   LABELS slow
   TIMEOUT 900)
+# The panel as a library: grids, one kick made, tracked and scored, its picture (~10 s).
+dart_test(seed_panel_test
+  SOURCES seed_panel_test.cc
+  DEPS dart::seeds dart::render dart::tracking dart::fitness dart::tasks dart::robot dart::core)
 # `dart seeds panel` as a process: a 4-goal kick grid made and tracked (~15 s), bad grids.
 dart_test(seed_panel_cli_test
   SOURCES seed_panel_cli_test.cc

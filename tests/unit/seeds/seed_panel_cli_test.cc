@@ -94,10 +94,12 @@ TEST(SeedPanelCli, BadGridsAreErrors) {
   EXPECT_NE(r.err.find("outside the seed distance range"), std::string::npos) << r.err;
   r = Dart("seeds panel --task handoff --angles 0", dir);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("--angles is for push, kick and pick_place"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("angles are for the tasks whose goals are a distance and an angle"),
+            std::string::npos)
+      << r.err;
   r = Dart("seeds panel --task pick_place --heights 1.0", dir);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("--heights is for the hand-off"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("heights are for the hand-off"), std::string::npos) << r.err;
   fs::remove_all(dir);
 }
 
