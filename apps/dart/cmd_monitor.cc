@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "bus_options.h"
 #include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
@@ -70,6 +71,7 @@ void AddMonitorCommand(CLI::App& app) {
   cmd->add_option("--profile", args->profile,
                   "DDS profile: default, loopback, discovery_server or FILE.xml[#name]")
       ->capture_default_str();
+  AddDiscoveryServerOption(cmd);
   cmd->add_flag("--once", args->once, "Listen for --window seconds, print once and exit");
   cmd->add_flag("--json", args->json, "Print one JSON object per refresh");
   cmd->add_option("--window", args->window_s, "Discovery window of --once, seconds")

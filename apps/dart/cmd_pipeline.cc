@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "bus_options.h"
 #include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
@@ -90,6 +91,7 @@ void AddPipelineCommands(CLI::App& app) {
         ->check(Between(0, dds::kMaxDomainId));
     cmd->add_option("--profile", args->profile, "DDS profile (the run's; default loopback)")
         ->capture_default_str();
+    AddDiscoveryServerOption(cmd);
     cmd->add_option("--timeout", args->timeout_s, "Seconds to wait for the orchestrator")
         ->capture_default_str()
         ->check(Between(0.1, 3600, "s"));

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "bus_options.h"
 #include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
@@ -41,6 +42,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_flag("--processes", args->processes,
                 "Each service as its own process on this host (logs/<service>.log)");
   cmd->add_flag("--no-progress", args->no_progress, "No progress display");
+  AddDiscoveryServerOption(cmd);
   cmd->get_option("--resume")->excludes("--config")->excludes("--task")->excludes("--set");
   cmd->callback([args] {
     dds::ShutdownSignal::Install();

@@ -25,6 +25,7 @@
 #include <optional>
 #include <thread>
 
+#include "bus_options.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
@@ -348,6 +349,7 @@ void AddSeedsEvaluateCommand(CLI::App& seeds) {
   cmd->add_option("-c,--config", args->config,
                   "Seed evaluation YAML (default configs/pipeline/seeds.yaml)");
   cmd->add_option("--set", args->overrides, "Override a key, e.g. --set run.name=test")->take_all();
+  AddDiscoveryServerOption(cmd);
   cmd->callback([args] {
     const auto start = std::chrono::steady_clock::now();
     const std::string file =

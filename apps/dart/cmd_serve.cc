@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 
+#include "bus_options.h"
 #include "cli_checks.h"
 #include "commands.h"
 #include "dart/core/error.h"
@@ -118,6 +119,7 @@ void AddServeCommand(CLI::App& app) {
   cmd->add_option("--profile", args->profile,
                   "DDS profile: default, loopback, discovery_server or FILE.xml[#name] (default: "
                   "the pipeline's, else default)");
+  AddDiscoveryServerOption(cmd);
   cmd->add_option("-c,--config", args->config,
                   "Loop services: the pipeline YAML (default configs/pipeline/default.yaml)");
   cmd->add_option("--set", args->overrides, "Loop services: override a pipeline key")->take_all();

@@ -11,6 +11,8 @@ void AddRobotCommands(CLI::App& app);       // dart robot check|info
 void AddMotionCommands(CLI::App& app);      // dart import, dart inspect
 void AddMonitorCommand(CLI::App& app);      // dart monitor
 void AddServeCommand(CLI::App& app);        // dart serve <service>
+void AddDiscoveryCommand(CLI::App& app);    // dart discovery
+void AddLaunchCommand(CLI::App& app);       // dart launch HOSTS.yaml
 void AddRunCommand(CLI::App& app);          // dart run
 void AddPipelineCommands(CLI::App& app);    // dart pipeline pause|resume|stop
 void AddEvalCommand(CLI::App& app);         // dart eval

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   dart::cli::AddTaskCommands(app);
   dart::cli::AddMonitorCommand(app);
   dart::cli::AddServeCommand(app);
+  dart::cli::AddDiscoveryCommand(app);
+  dart::cli::AddLaunchCommand(app);
   dart::cli::AddMotionCommands(app);
   dart::cli::AddRobotCommands(app);
 

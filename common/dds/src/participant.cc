@@ -19,7 +19,8 @@ namespace {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-const std::vector<std::string> kBuiltinProfiles = {"default", "loopback", "discovery_server"};
+const std::vector<std::string> kBuiltinProfiles = {"default", "loopback", "udp",
+                                                   "discovery_server"};
 
 struct XmlParticipants {
   std::vector<std::string> names;
@@ -57,12 +58,6 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
-std::string HostName() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
-  return buffer;
-}
-
 void SetProperty(fdds::DomainParticipantQos& qos, const std::string& name,
                  const std::string& value) {
   for (auto& property : qos.properties().properties()) {
@@ -76,6 +71,15 @@ void SetProperty(fdds::DomainParticipantQos& qos, const std::string& name,
 }
 
 }  // namespace
+
+// $DART_HOST (what `dart launch` names the host: network namespaces share one host name), else
+// the host name.
+std::string HostName() {
+  if (const char* host = std::getenv("DART_HOST"); host != nullptr && *host != '\0') return host;
+  char buffer[256] = {};
+  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
+  return buffer;
+}
 
 int DomainIdFromEnv(int fallback) {
   const char* env = std::getenv("DART_DOMAIN");
@@ -176,6 +180,17 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
          ref.participant_profile);
   }
   qos.name(options.name);
+  const DiscoveryChoice discovery = ResolveDiscovery(options.discovery_servers);
+  auto& protocol = qos.wire_protocol().builtin.discovery_config.discoveryProtocol;
+  if (discovery.servers) {
+    ApplyDiscoveryServers(*discovery.servers, options.discovery_role, qos);
+    spdlog::debug("dds: participant '{}' is a {} of the Discovery Server(s) {} ({})", options.name,
+                  options.discovery_role == DiscoveryRole::kSuperClient ? "super client" : "client",
+                  discovery.servers->ToString(), ToString(discovery.source));
+  } else if (options.discovery_role == DiscoveryRole::kSuperClient &&
+             protocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT) {
+    protocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
+  }
   // Propagated so that a monitor can show where a participant runs.
   SetProperty(qos, "fastdds.physical_data.host", HostName());
   SetProperty(qos, "fastdds.physical_data.process", std::to_string(getpid()));
@@ -184,6 +199,7 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   self->domain_id_ = options.domain_id;
   self->name_ = options.name;
   self->profile_ = ref;
+  self->discovery_source_ = discovery.source;
   self->participant_ = factory->create_participant(
       static_cast<fdds::DomainId_t>(options.domain_id), qos, options.listener,
       options.listener != nullptr ? fdds::StatusMask::none() : fdds::StatusMask::all());

@@ -4,16 +4,11 @@
 
 #include "dart/core/error.h"
 #include "dart/core/log.h"
+#include "dart/dds/participant.h"
 #include "dart/dds/topics.h"
 
 namespace dart::dds {
 namespace {
-
-std::string HostName() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
-  return buffer;
-}
 
 const char* StepName(int step) {
   static const char* names[] = {"configure", "activate", "deactivate", "shutdown"};

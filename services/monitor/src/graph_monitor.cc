@@ -91,7 +91,8 @@ GraphMonitor::GraphMonitor(const MonitorOptions& options)
   participant_ = dds::Participant::Create({.domain_id = options.domain_id,
                                            .profile = options.profile,
                                            .name = options.name,
-                                           .listener = listener_.get()});
+                                           .listener = listener_.get(),
+                                           .discovery_role = dds::DiscoveryRole::kSuperClient});
   {
     // Fast DDS reports the monitor's own readers too; they are not part of the graph it shows.
     std::lock_guard<std::mutex> lock(mutex_);

@@ -4,6 +4,7 @@
 // the way a bug would. Numeric flags reject NaN, infinities and values outside their range.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -108,6 +109,37 @@ TEST(CliFlags, DomainFromTheEnvironmentIsCheckedBeforeAnyWork) {
 }
 
 // The rule itself, in-process: a command that throws what a bug throws exits 2.
+TEST(CliFlags, DiscoveryServerListsAreCheckedBeforeAnyWork) {
+  // The flag on every command that joins the bus, the variable, and the server's own flags.
+  for (const char* cmd : {"serve echo", "monitor --once", "run", "pipeline stop",
+                          "launch " DART_SOURCE_DIR "/configs/hosts/local.yaml"}) {
+    ExpectExit(std::string(cmd) + " --discovery-server '10.0.0.1:x'", 1,
+               {"--discovery-server: server 0 '10.0.0.1:x': the port 'x' is not a number"});
+  }
+  ExpectExit("monitor --once --window 0.1", 1, {"$ROS_DISCOVERY_SERVER: server 1 'a b'"},
+             "ROS_DISCOVERY_SERVER='127.0.0.1;a b'");
+  ExpectExit("discovery -i 256", 1, {"--id"});
+  ExpectExit("discovery --peers ';;'", 1, {"--peers: ';;' names no server"});
+  ExpectExit("launch /nonexistent/hosts.yaml", 1, {"/nonexistent/hosts.yaml"});
+  ExpectExit("launch " DART_SOURCE_DIR "/configs/hosts/three_hosts.yaml --host gpu-z --dry-run", 1,
+             {"no host 'gpu-z'"});
+}
+
+TEST(CliLaunch, DryRunPrintsEveryHostsCommandLines) {
+  const Result r = Dart("launch " DART_SOURCE_DIR
+                        "/configs/hosts/three_hosts.yaml --dry-run --discovery-server "
+                        "'10.9.9.9:11811;10.9.9.8'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The server, archive, trainer, generator, four evaluators, the orchestrator.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 9) << r.out;
+  EXPECT_NE(r.out.find("gpu-b evaluator-3: ssh -tt dart@gpu-b "), std::string::npos) << r.out;
+  // The flag wins over the file's servers, and two servers make the server peer the other.
+  EXPECT_NE(r.out.find("--discovery-server '\\''10.9.9.9:11811;10.9.9.8:11811'\\''"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("--peers '10.9.9.9:11811;10.9.9.8:11811'"), std::string::npos) << r.out;
+}
+
 TEST(CliExitCodes, InternalErrorsExitTwo) {
   for (int kind = 0; kind < 3; ++kind) {
     CLI::App app{"test", "dart"};

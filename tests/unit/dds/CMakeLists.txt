@@ -1,2 +1,3 @@
-dart_test(dds_test SOURCES idl_types_test.cc pubsub_test.cc service_test.cc DEPS dart::dds
+dart_test(dds_test SOURCES discovery_test.cc idl_types_test.cc pubsub_test.cc service_test.cc
+  DEPS dart::dds
   TIMEOUT 120)

@@ -14,7 +14,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+
+#include "dart/dds/discovery.h"
 
 namespace dart::dds {
 
@@ -26,6 +29,10 @@ inline constexpr int kMaxDomainId = 232;
 // The domain id to use: $DART_DOMAIN when set (0..232), else `fallback`. Throws dart::Error on a
 // malformed value.
 int DomainIdFromEnv(int fallback = 0);
+
+// The host name shown for this process's participants and services: $DART_HOST when set (what
+// `dart launch` names the host; network namespaces share one host name), else gethostname().
+std::string HostName();
 
 // A resolved profile: the XML file and the participant profile inside it.
 struct ProfileRef {
@@ -49,6 +56,11 @@ struct ParticipantOptions {
   std::string name = "dart";        // participant name shown by `dart monitor`
   // Optional discovery listener (not owned; must outlive the participant).
   fdds::DomainParticipantListener* listener = nullptr;
+  // Discovery Servers of this participant; nullopt: --discovery-server, else
+  // $ROS_DISCOVERY_SERVER, else the profile's discovery (discovery.h).
+  std::optional<DiscoveryServers> discovery_servers = std::nullopt;
+  // A monitor is a SUPER_CLIENT: it learns the whole graph, not only what it matches.
+  DiscoveryRole discovery_role = DiscoveryRole::kClient;
 };
 
 class Participant {
@@ -65,6 +77,8 @@ class Participant {
   int domain_id() const { return domain_id_; }
   const std::string& name() const { return name_; }
   const ProfileRef& profile() const { return profile_; }
+  // Where its discovery setting came from (discovery.h).
+  DiscoverySource discovery_source() const { return discovery_source_; }
   // The GUID prefix as dotted hex, as the monitor prints it.
   std::string GuidPrefix() const;
 
@@ -81,6 +95,7 @@ class Participant {
   int domain_id_ = 0;
   std::string name_;
   ProfileRef profile_;
+  DiscoverySource discovery_source_ = DiscoverySource::kProfile;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
 };

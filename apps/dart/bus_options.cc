@@ -1,0 +1,31 @@
+#include "bus_options.h"
+
+#include <string>
+
+#include "dart/core/error.h"
+#include "dart/dds/discovery.h"
+
+namespace dart::cli {
+
+void AddDiscoveryServerOption(CLI::App* cmd) {
+  cmd->add_option("--discovery-server")
+      ->description(
+          "Discovery Servers: ADDRESS[:PORT] entries separated by ';', the position is the "
+          "server id (as $ROS_DISCOVERY_SERVER, which it overrides; port 11811 by default)")
+      ->type_name("LIST")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            try {
+              dds::DiscoveryServers::Parse(value, "--discovery-server");
+            } catch (const dart::Error& e) {
+              return e.what();
+            }
+            return "";
+          },
+          "", "discovery server list"))
+      ->each([](const std::string& value) {
+        dds::SetDiscoveryServersFlag(dds::DiscoveryServers::Parse(value, "--discovery-server"));
+      });
+}
+
+}  // namespace dart::cli
