@@ -19,9 +19,10 @@ function(dart_library name)
   set_target_properties(dart_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# dart_test(NAME SOURCES ... DEPS ... LABELS ...): a GoogleTest executable registered with ctest.
+# dart_test(NAME SOURCES ... DEPS ... LABELS ... [RUN_SERIAL]): a GoogleTest executable registered
+# with ctest; RUN_SERIAL: its tests run alone (they change the machine's network, for example).
 function(dart_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main dart_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
@@ -34,6 +35,19 @@ function(dart_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  set(serial FALSE)
+  if(ARG_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
+  list(LENGTH ARG_LABELS label_count)
+  if(label_count GREATER 1)
+    # gtest_discover_tests cannot pass a list-valued property ("e2e;slow"): its labels would
+    # become property names and TIMEOUT would be lost. Such an executable is one ctest test.
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+      RUN_SERIAL ${serial} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
+  endif()
 endfunction()

@@ -15,6 +15,7 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev sqlite3 libzip-dev zlib1g-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy  # np.load/np.savez cross-checks of the clip npz (tests/unit/motion)
+  iproute2       # ip netns: the multi-host tests (tests/integration/multihost)
 )
 
 log() { printf 'setup: %s\n' "$*"; }
