@@ -6,6 +6,7 @@ set(serial_linkcut RUN_SERIAL)
 foreach(t run linkcut)
   dart_test(multihost_${t}_test SOURCES multihost_${t}_test.cc
     DEPS dart::service_orchestrator dart::archive dart::core dart::dds fmt::fmt
+      nlohmann_json::nlohmann_json
     LABELS "integration;slow" TIMEOUT 900 ${serial_${t}})
   target_compile_definitions(multihost_${t}_test PRIVATE DART_BIN="${CMAKE_BINARY_DIR}/bin/dart")
   add_dependencies(multihost_${t}_test dart)

@@ -2,7 +2,11 @@
 // head): orchestrator, archive, generator and trainer on the head, an evaluator on each of
 // eval-a and eval-b, started with `dart launch`; a third evaluator host, eval-c, is started with
 // `dart launch --host eval-c` once iteration 0 is being evaluated and takes jobs. The run's jobs
-// and results are those of the single-host run, each job with exactly one result.
+// and results are those of the single-host run, each job with exactly one result. `dart
+// monitor` in the root namespace, a super client of the head's server, names each service's host.
+#include <nlohmann/json.hpp>
+
+#include "dart/test_support/run_dart.h"
 #include "multihost_fixture.h"
 
 namespace dart::multihost_test {
@@ -15,6 +19,24 @@ TEST_F(MultiHost, ThreeHostsRunTheLoopAndAJoiningHostTakesJobs) {
       << Logs();
   const double joined_at = Since(start);
   ChildProcess& joining = Launch("eval-c", {"eval-c"});
+
+  // The graph from outside every host, through the Discovery Server.
+  const test_support::DartResult monitor = test_support::RunDart(
+      DART_BIN,
+      fmt::format("monitor --once --window 3 --json --profile udp --domain {} "
+                  "--discovery-server {}",
+                  domain_, discovery_),
+      dir_);
+  ASSERT_EQ(monitor.code, 0) << monitor.err;
+  std::map<std::string, std::string> host_of;
+  const nlohmann::json graph = nlohmann::json::parse(monitor.out);
+  for (const auto& s : graph["services"]) {
+    host_of[s["id"].get<std::string>()] = s["host"].get<std::string>();
+  }
+  EXPECT_EQ(host_of["ci/archive"], "head") << monitor.out;
+  EXPECT_EQ(host_of["ci/orchestrator"], "head") << monitor.out;
+  EXPECT_EQ(host_of["ci/evaluator-0"], "eval-a") << monitor.out;
+  EXPECT_EQ(host_of["ci/evaluator-1"], "eval-b") << monitor.out;
 
   EXPECT_EQ(main.Wait(seconds(800)), 0) << Logs();
   const double wall = Since(start);
