@@ -4,6 +4,7 @@
 
 #include "dart/core/error.h"
 #include "dart/dds/discovery.h"
+#include "dart/dds/statistics.h"
 
 namespace dart::cli {
 
@@ -26,6 +27,10 @@ void AddDiscoveryServerOption(CLI::App* cmd) {
       ->each([](const std::string& value) {
         dds::SetDiscoveryServersFlag(dds::DiscoveryServers::Parse(value, "--discovery-server"));
       });
+  cmd->add_flag_callback(
+      "--statistics", [] { dds::EnableStatistics(); },
+      "Publish Fast DDS statistics topics (_fastdds_statistics_*) for eProsima's Fast DDS "
+      "Monitor");
 }
 
 }  // namespace dart::cli

@@ -13,6 +13,7 @@
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/core/paths.h"
+#include "dart/dds/statistics.h"
 
 namespace dart::dds {
 namespace {
@@ -194,6 +195,7 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   // Propagated so that a monitor can show where a participant runs.
   SetProperty(qos, "fastdds.physical_data.host", HostName());
   SetProperty(qos, "fastdds.physical_data.process", std::to_string(getpid()));
+  if (StatisticsEnabled()) SetProperty(qos, "fastdds.statistics", kAllStatisticsTopics);
 
   std::shared_ptr<Participant> self(new Participant());
   self->domain_id_ = options.domain_id;

@@ -1,0 +1,70 @@
+// Fast DDS statistics: with --statistics (EnableStatistics) a dart participant publishes the
+// `_fastdds_statistics_*` topics that Fast DDS Monitor reads; another participant on the domain
+// (loopback, the test's own domain) discovers their writers.
+#include "dart/dds/statistics.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "dart/dds/participant.h"
+#include "dart/test_support/test_domain.h"
+
+namespace dart::dds {
+namespace {
+
+class TopicsSeen : public fdds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    topics_.insert(info.info.topicName().to_string());
+    cv_.notify_all();
+  }
+  // Waits for a writer on a topic that starts with `prefix`; returns how many such topics.
+  size_t WaitFor(const std::string& prefix, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return Count(prefix) > 0; });
+    return Count(prefix);
+  }
+
+ private:
+  size_t Count(const std::string& prefix) const {
+    size_t n = 0;
+    for (const auto& t : topics_) n += t.rfind(prefix, 0) == 0;
+    return n;
+  }
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::set<std::string> topics_;
+};
+
+TEST(Statistics, EnabledParticipantsPublishTheStatisticsTopics) {
+  TopicsSeen seen;
+  auto watcher = Participant::Create({.domain_id = testing::TestDomain(),
+                                      .profile = "loopback",
+                                      .name = "statistics watcher",
+                                      .listener = &seen});
+  // Off by default: a plain participant publishes none.
+  auto plain = Participant::Create(
+      {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "plain"});
+  EXPECT_EQ(seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(2000)), 0u);
+
+  EXPECT_FALSE(StatisticsEnabled());
+  EnableStatistics();
+  EXPECT_TRUE(StatisticsEnabled());
+  EXPECT_STREQ(std::getenv("FASTDDS_STATISTICS"), kAllStatisticsTopics);
+  auto with = Participant::Create(
+      {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "with statistics"});
+  const size_t n = seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(10000));
+  std::printf("statistics topics discovered: %zu\n", n);
+  EXPECT_GE(n, 1u);
+}
+
+}  // namespace
+}  // namespace dart::dds
