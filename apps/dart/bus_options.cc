@@ -4,6 +4,7 @@
 
 #include "dart/core/error.h"
 #include "dart/dds/discovery.h"
+#include "dart/dds/security.h"
 #include "dart/dds/statistics.h"
 
 namespace dart::cli {
@@ -31,6 +32,25 @@ void AddDiscoveryServerOption(CLI::App* cmd) {
       "--statistics", [] { dds::EnableStatistics(); },
       "Publish Fast DDS statistics topics (_fastdds_statistics_*) for eProsima's Fast DDS "
       "Monitor");
+  // DDS Security: both or neither.
+  auto security = std::make_shared<dds::SecurityIdentity>();
+  auto* dir = cmd->add_option("--security")
+                  ->description("DDS Security folder (dart security init); with --identity")
+                  ->type_name("DIR")
+                  ->check(CLI::ExistingDirectory)
+                  ->each([security](const std::string& value) {
+                    security->dir = value;
+                    if (!security->name.empty()) dds::SetSecurity(*security);
+                  });
+  auto* name = cmd->add_option("--identity")
+                   ->description("DDS Security identity of the --security folder")
+                   ->type_name("NAME")
+                   ->each([security](const std::string& value) {
+                     security->name = value;
+                     if (!security->dir.empty()) dds::SetSecurity(*security);
+                   });
+  dir->needs(name);
+  name->needs(dir);
 }
 
 }  // namespace dart::cli

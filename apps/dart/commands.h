@@ -13,6 +13,7 @@ void AddMonitorCommand(CLI::App& app);      // dart monitor
 void AddServeCommand(CLI::App& app);        // dart serve <service>
 void AddDiscoveryCommand(CLI::App& app);    // dart discovery
 void AddLaunchCommand(CLI::App& app);       // dart launch HOSTS.yaml
+void AddSecurityCommands(CLI::App& app);    // dart security init|list
 void AddRunCommand(CLI::App& app);          // dart run
 void AddPipelineCommands(CLI::App& app);    // dart pipeline pause|resume|stop
 void AddEvalCommand(CLI::App& app);         // dart eval

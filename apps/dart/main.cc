@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   dart::cli::AddServeCommand(app);
   dart::cli::AddDiscoveryCommand(app);
   dart::cli::AddLaunchCommand(app);
+  dart::cli::AddSecurityCommands(app);
   dart::cli::AddMotionCommands(app);
   dart::cli::AddRobotCommands(app);
 

@@ -13,6 +13,7 @@
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/core/paths.h"
+#include "dart/dds/security.h"
 #include "dart/dds/statistics.h"
 
 namespace dart::dds {
@@ -196,6 +197,7 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   SetProperty(qos, "fastdds.physical_data.host", HostName());
   SetProperty(qos, "fastdds.physical_data.process", std::to_string(getpid()));
   if (StatisticsEnabled()) SetProperty(qos, "fastdds.statistics", kAllStatisticsTopics);
+  if (const auto security = ProcessSecurity()) ApplySecurity(*security, qos);
 
   std::shared_ptr<Participant> self(new Participant());
   self->domain_id_ = options.domain_id;

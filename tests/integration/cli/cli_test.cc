@@ -140,6 +140,16 @@ TEST(CliLaunch, DryRunPrintsEveryHostsCommandLines) {
   EXPECT_NE(r.out.find("--peers '10.9.9.9:11811;10.9.9.8:11811'"), std::string::npos) << r.out;
 }
 
+TEST(CliSecurity, InitListsIdentitiesAndFlagsComeInPairs) {
+  const std::string pki = (Dir() / "pki").string();
+  ExpectExit("security init " + pki + " archive evaluator-0", 0, {"archive, evaluator-0"});
+  ExpectExit("security init " + pki + " host-c", 0, {"archive, evaluator-0, host-c"});
+  ExpectExit("security list " + pki, 0, {"archive\nevaluator-0\nhost-c\n"});
+  ExpectExit("security init " + pki + " 'bad name'", 1, {"identity 'bad name'"});
+  ExpectExit("monitor --once --security " + pki, 1, {"--identity"});
+  ExpectExit("monitor --once --identity archive", 1, {"--security"});
+}
+
 TEST(CliExitCodes, InternalErrorsExitTwo) {
   for (int kind = 0; kind < 3; ++kind) {
     CLI::App app{"test", "dart"};

@@ -1,4 +1,4 @@
 dart_test(dds_test SOURCES discovery_test.cc idl_types_test.cc pubsub_test.cc service_test.cc
-  statistics_test.cc
+  security_test.cc statistics_test.cc
   DEPS dart::dds
   TIMEOUT 120)
