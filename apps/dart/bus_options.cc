@@ -1,0 +1,56 @@
+#include "bus_options.h"
+
+#include <string>
+
+#include "dart/core/error.h"
+#include "dart/dds/discovery.h"
+#include "dart/dds/security.h"
+#include "dart/dds/statistics.h"
+
+namespace dart::cli {
+
+void AddDiscoveryServerOption(CLI::App* cmd) {
+  cmd->add_option("--discovery-server")
+      ->description(
+          "Discovery Servers: ADDRESS[:PORT] entries separated by ';', the position is the "
+          "server id (as $ROS_DISCOVERY_SERVER, which it overrides; port 11811 by default)")
+      ->type_name("LIST")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            try {
+              dds::DiscoveryServers::Parse(value, "--discovery-server");
+            } catch (const dart::Error& e) {
+              return e.what();
+            }
+            return "";
+          },
+          "", "discovery server list"))
+      ->each([](const std::string& value) {
+        dds::SetDiscoveryServersFlag(dds::DiscoveryServers::Parse(value, "--discovery-server"));
+      });
+  cmd->add_flag_callback(
+      "--statistics", [] { dds::EnableStatistics(); },
+      "Publish Fast DDS statistics topics (_fastdds_statistics_*) for eProsima's Fast DDS "
+      "Monitor");
+  // DDS Security: both or neither.
+  auto security = std::make_shared<dds::SecurityIdentity>();
+  auto* dir = cmd->add_option("--security")
+                  ->description("DDS Security folder (dart security init); with --identity")
+                  ->type_name("DIR")
+                  ->check(CLI::ExistingDirectory)
+                  ->each([security](const std::string& value) {
+                    security->dir = value;
+                    if (!security->name.empty()) dds::SetSecurity(*security);
+                  });
+  auto* name = cmd->add_option("--identity")
+                   ->description("DDS Security identity of the --security folder")
+                   ->type_name("NAME")
+                   ->each([security](const std::string& value) {
+                     security->name = value;
+                     if (!security->dir.empty()) dds::SetSecurity(*security);
+                   });
+  dir->needs(name);
+  name->needs(dir);
+}
+
+}  // namespace dart::cli
