@@ -29,6 +29,7 @@ generator:
     train.batch: 16
     train.lr: 0.001
     train.log_every: 20
+    sample.smooth_sigma: 3   # low-pass of each candidate: tracked 1.5-2.1 s on average, not 0.1-0.6 s (docs/pipeline.md)
   pretrain_steps: 300
   steps_per_iteration: 60
   batch: 8
