@@ -4,7 +4,6 @@
 // there. And the one-shot baseline (configs/pipeline/baseline_ci.yaml): trained once, its goals
 // drawn over the whole goal space.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <map>
@@ -16,6 +15,7 @@
 #include "dart/archive/task_settings.h"
 #include "dart/curriculum/distance_field.h"
 #include "dart/report/coverage_history.h"
+#include "dart/test_support/domain_id.h"
 #include "dart/test_support/run_dart.h"
 #include "dart/test_support/temp_dir.h"
 
@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 using dart::test_support::DartResult;
 using dart::test_support::ReadText;
 
-int Domain() { return static_cast<int>(getpid() % 90) + 30; }
+int Domain() { return dart::dds::testing::TestDomain(); }
 
 // `dart run` of configs/pipeline/<config>.yaml into `dir`, on this test's own domain.
 DartResult RunLoop(const std::string& config, const fs::path& dir) {

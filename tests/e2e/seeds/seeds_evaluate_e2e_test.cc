@@ -2,7 +2,6 @@
 // as services) into a temporary run folder on its own DDS domain: every stage leaves its files
 // and the metrics say what happened.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "dart/test_support/domain_id.h"
 #include "dart/test_support/run_dart.h"
 #include "dart/test_support/temp_dir.h"
 
@@ -25,7 +25,7 @@ nlohmann::json ReadJson(const fs::path& path) {
 
 TEST(SeedsEvaluate, WritesEveryStage) {
   const fs::path dir = dart::test_support::MakeTempDir("seeds_e2e");
-  const int domain = static_cast<int>(getpid() % 90) + 30;
+  const int domain = dart::dds::testing::TestDomain();
   const dart::test_support::DartResult r = dart::test_support::RunDart(
       DART_BIN,
       "seeds evaluate --set run.name=e2e --set run.dir=" + dir.string() +

@@ -14,6 +14,7 @@
 
 #include "cli_checks.h"
 #include "dart/core/error.h"
+#include "dart/test_support/domain_id.h"
 #include "dart/test_support/run_dart.h"
 #include "dart/test_support/shared_data.h"
 #include "dart/test_support/temp_dir.h"
@@ -113,7 +114,7 @@ TEST(CliFlags, DomainFromTheEnvironmentIsCheckedBeforeAnyWork) {
 // `dart monitor --watch`: the live view, redrawn (the terminal cleared) every second until
 // --duration, on this test's own domain where nothing runs.
 TEST(CliMonitor, WatchRedrawsTheLiveViewUntilTheDuration) {
-  const std::string env = "DART_DOMAIN=" + std::to_string(getpid() % 200 + 10);
+  const std::string env = "DART_DOMAIN=" + std::to_string(dart::dds::testing::TestDomain());
   for (const char* view : {"", " --pipeline"}) {
     const Result r = Dart(std::string("monitor --watch --duration 2.5") + view, env);
     EXPECT_EQ(r.code, 0) << view << r.err;

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "dart/test_support/domain_id.h"
+
 extern char** environ;
 
 namespace {
@@ -90,7 +92,7 @@ const json* FindBy(const json& array, const std::string& key, const std::string&
 class TwoProcesses : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = std::to_string(getpid() % 90 + 120);
+    domain_ = std::to_string(dart::dds::testing::TestDomain());
     tmp_ = ::testing::TempDir();
   }
   std::vector<std::string> Serve(const std::string& kind, const std::string& id) {

@@ -1,14 +1,14 @@
-// Each test process gets its own DDS domain id (as Fast DDS's own tests do), so parallel tests on
-// one host never hear each other; the loopback profile keeps them off the network.
+// Each test process gets its own DDS domain id (domain_id.h), so parallel tests on one host never
+// hear each other; the loopback profile keeps them off the network.
 #pragma once
 
-#include <unistd.h>
+#include <memory>
+#include <string>
 
 #include "dart/dds/participant.h"
+#include "dart/test_support/domain_id.h"
 
 namespace dart::dds::testing {
-
-inline int TestDomain() { return static_cast<int>(getpid() % 200) + 10; }
 
 inline std::shared_ptr<Participant> LoopbackParticipant(const std::string& name) {
   return Participant::Create({.domain_id = TestDomain(), .profile = "loopback", .name = name});
