@@ -127,14 +127,28 @@ void DispatcherNode::OnStatus(const dart::msg::ServiceStatus& status,
   const std::string id = status.service_id().to_string();
   const auto state = status.state();
   const auto now = Clock::now();
+  // The status writer and the worker's job reader live on the same participant (its GUID
+  // prefix): only once the job writer has matched that reader does a job written reach it.
+  const bool matched =
+      worker && jobs_->MatchedReaderIn(
+                    eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle).guidPrefix);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     by_instance_[info.instance_handle] = Service{id, kind};
     by_writer_[info.publication_handle] = Service{id, kind};
-    const bool active = state == dart::msg::ServiceState::SERVICE_ACTIVE;
+    bool active = state == dart::msg::ServiceState::SERVICE_ACTIVE;
     const bool gone = state == dart::msg::ServiceState::SERVICE_FINALIZED ||
                       state == dart::msg::ServiceState::SERVICE_ERROR;
     if (worker) {
+      if (active && !matched) {
+        if (unmatched_.insert(id).second) {
+          spdlog::info("dispatcher {}: {} {} is active; waiting for its job reader to match",
+                       options_.owner_id, kind, id);
+        }
+        active = false;
+      } else if (active && unmatched_.erase(id) > 0) {
+        spdlog::info("dispatcher {}: {} {} takes jobs", options_.owner_id, kind, id);
+      }
       dispatcher_.OnWorkerStatus(
           WorkerReport{id, active, gone, status.free_slots(), status.busy_slots()}, now);
     } else if (gone) {

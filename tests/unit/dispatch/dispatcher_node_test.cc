@@ -21,11 +21,16 @@ using std::chrono::milliseconds;
 using std::chrono::seconds;
 
 // Answers each job addressed to it after `delay`, `slots` at a time; Hang() stops answering
-// (and PauseHeartbeat makes it look dead).
+// (and PauseHeartbeat makes it look dead). A deaf worker reports itself active with free slots
+// but never opens its job reader (a worker whose reader has not matched yet, for as long as the
+// test likes).
 class TestWorker : public dds::Service {
  public:
-  TestWorker(std::string id, uint32_t slots, milliseconds delay)
-      : Service({.id = std::move(id), .kind = "evaluator"}), slots_(slots), delay_(delay) {}
+  TestWorker(std::string id, uint32_t slots, milliseconds delay, bool deaf = false)
+      : Service({.id = std::move(id), .kind = "evaluator"}),
+        slots_(slots),
+        delay_(delay),
+        deaf_(deaf) {}
   ~TestWorker() override { Shutdown(); }
   void Hang() { hang_ = true; }
   int answered() const { return answered_; }
@@ -37,6 +42,7 @@ class TestWorker : public dds::Service {
     SetSlots(slots_, 0);
   }
   void OnActivate() override {
+    if (deaf_) return;
     dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks cb;
     cb.on_sample = [this](const dart::msg::EvalJob& job, const dds::fdds::SampleInfo&) {
       if (job.worker_id() != id()) return;
@@ -85,6 +91,7 @@ class TestWorker : public dds::Service {
   }
   uint32_t slots_;
   milliseconds delay_;
+  bool deaf_;
   std::atomic<bool> hang_{false}, running_{false};
   std::atomic<int> answered_{0};
   std::mutex mutex_;
@@ -203,6 +210,38 @@ TEST(DispatcherNode, TwoWorkersEveryJobRetiredOnce) {
   EXPECT_EQ(a.answered() + b.answered(), n);
   node.Clear();
   EXPECT_EQ(node.Counts().jobs, 0);
+}
+
+// The race of a worker that reports active before the job writer has matched its reader: a job
+// assigned then is lost until its deadline. The deaf worker stands for that window held open.
+TEST(DispatcherNode, AWorkerGetsJobsOnlyOnceTheJobWriterMatchedItsReader) {
+  TestArchive archive("archive-t5");
+  Start(archive, "archive");
+  TestWorker deaf("eval-deaf", 4, milliseconds(10), /*deaf=*/true);
+  TestWorker b("eval-b5", 2, milliseconds(20));
+  Start(deaf, "deaf");
+  Start(b, "b");
+  DispatcherNode node(Side("dispatcher"), Options("orchestrator-t5"));
+  ASSERT_TRUE(node.WaitForWorkers(1, seconds(15)));
+  // Both heartbeat; only the one whose reader matched is active.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        int heard = 0;
+        for (const WorkerLoad& w : node.Workers()) heard += w.alive;
+        return heard == 2;
+      },
+      seconds(15)));
+  for (const WorkerLoad& w : node.Workers()) {
+    EXPECT_EQ(w.active, w.id == "eval-b5") << w.id;
+  }
+  const int n = 10;
+  for (int i = 0; i < n; ++i) node.Submit(Job(i));
+  ASSERT_TRUE(node.WaitUntilDone(seconds(30))) << node.Counts().retired << " of " << n;
+  const auto counts = node.Counts();
+  EXPECT_EQ(counts.retired, n);
+  EXPECT_EQ(counts.strikes, 0);      // none went to the deaf worker and timed out
+  EXPECT_EQ(counts.assignments, n);  // each job was assigned once
+  EXPECT_EQ(b.answered(), n);
 }
 
 TEST(DispatcherNode, AWorkerThatStopsIsReplacedWithTheNextAttempt) {

@@ -20,6 +20,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "dart/core/error.h"
@@ -96,6 +97,17 @@ class Publisher {
     std::lock_guard<std::mutex> lock(mutex_);
     return matched_;
   }
+  // Whether a reader of the participant with this GUID prefix is matched now, i.e. whether what
+  // is written next reaches it (a reliable writer sends a sample only to the readers matched
+  // when it is written). Fast DDS 2.9's DataWriter::get_matched_subscriptions is unsupported, so
+  // the writer's listener keeps the set.
+  bool MatchedReaderIn(const eprosima::fastrtps::rtps::GuidPrefix_t& participant) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& guid : readers_) {
+      if (guid.guidPrefix == participant) return true;
+    }
+    return false;
+  }
   fdds::DataWriter* writer() const { return writer_; }
   fdds::Topic* topic() const { return topic_; }
 
@@ -108,6 +120,9 @@ class Publisher {
       {
         std::lock_guard<std::mutex> lock(owner_->mutex_);
         owner_->matched_ = status.current_count;
+        const auto reader = eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle);
+        if (status.current_count_change > 0) owner_->readers_.insert(reader);
+        if (status.current_count_change < 0) owner_->readers_.erase(reader);
       }
       owner_->cv_.notify_all();
     }
@@ -123,6 +138,7 @@ class Publisher {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   int matched_ = 0;
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;  // matched now
 };
 
 template <typename PubSubT>

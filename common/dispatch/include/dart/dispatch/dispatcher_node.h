@@ -5,6 +5,10 @@
 // that ran out of attempts, its failure record on dart/eval/results (worker_id = the owner's id,
 // the reasons as error) so that the archive accounts for it too. A thread polls the dispatcher
 // every poll period; a retired or failed job's instance is disposed and its payload dropped.
+// A worker counts as active only once the job writer has matched a reader of its participant:
+// a job written before that match would never reach it (volatile, reliable), and would wait for
+// its deadline; discovery matches the two ends independently, so "active" on dart/status can
+// arrive before the match does.
 //
 //   DispatcherNode node(participant, {.owner_id = "orchestrator"});
 //   for (auto& job : jobs) node.Submit(job);
@@ -19,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -95,6 +100,7 @@ class DispatcherNode {
   Dispatcher dispatcher_;
   std::map<std::string, dart::msg::EvalJob> payloads_;  // open jobs
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, Service> by_instance_, by_writer_;
+  std::set<std::string> unmatched_;  // workers that report active whose job reader is unmatched
   bool stop_ = false;
 
   std::unique_ptr<dds::Publisher<dart::msg::EvalJobPubSubType>> jobs_;
