@@ -21,7 +21,7 @@ namespace {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-const std::vector<std::string> kBuiltinProfiles = {"default", "loopback", "udp",
+const std::vector<std::string> kBuiltinProfiles = {"default", "loopback", "udp", "secure",
                                                    "discovery_server"};
 
 struct XmlParticipants {
@@ -70,6 +70,19 @@ void SetProperty(fdds::DomainParticipantQos& qos, const std::string& name,
     }
   }
   qos.properties().properties().emplace_back(name, value, true);
+}
+
+// Removes a property that dart reads from a profile (not Fast DDS's) and returns its value.
+std::string TakeProperty(fdds::DomainParticipantQos& qos, const std::string& name) {
+  auto& properties = qos.properties().properties();
+  for (auto it = properties.begin(); it != properties.end(); ++it) {
+    if (it->name() == name) {
+      std::string value = it->value();
+      properties.erase(it);
+      return value;
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -197,7 +210,21 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   SetProperty(qos, "fastdds.physical_data.host", HostName());
   SetProperty(qos, "fastdds.physical_data.process", std::to_string(getpid()));
   if (StatisticsEnabled()) SetProperty(qos, "fastdds.statistics", kAllStatisticsTopics);
-  if (const auto security = ProcessSecurity()) ApplySecurity(*security, qos);
+  // A profile that requires DDS Security (configs/dds/secure.xml) never joins in clear.
+  const std::string security_rule = TakeProperty(qos, "dart.security");
+  const auto security = ProcessSecurity();
+  if (security_rule == "required" && !security) {
+    Fail(
+        "DDS profile '{}' ({}) requires DDS Security: give an identity with --security DIR "
+        "--identity NAME (or DART_SECURITY_DIR and DART_SECURITY_IDENTITY); `dart security init "
+        "DIR` makes one (docs/security.md)",
+        options.profile, ref.file.string());
+  }
+  if (!security_rule.empty() && security_rule != "required") {
+    Fail("DDS profile file {}: property dart.security is '{}'; expected 'required'",
+         ref.file.string(), security_rule);
+  }
+  if (security) ApplySecurity(*security, qos);
 
   std::shared_ptr<Participant> self(new Participant());
   self->domain_id_ = options.domain_id;

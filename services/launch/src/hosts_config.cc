@@ -91,6 +91,26 @@ HostSpec ReadHost(const Config& h, const std::string& where) {
   return host;
 }
 
+HostsSecurity ReadSecurity(const Config& sec) {
+  HostsSecurity out;
+  out.dir = sec.GetString("dir");
+  const std::string identity = sec.GetString("identity", "service");
+  if (identity == "service") {
+    out.identity = HostsSecurity::Identity::kService;
+  } else if (identity == "host") {
+    out.identity = HostsSecurity::Identity::kHost;
+  } else if (ValidName(identity)) {
+    out.identity = HostsSecurity::Identity::kFixed;
+    out.name = identity;
+  } else {
+    Fail(
+        "{}: dds.security.identity '{}': expected 'service' (each process its service's "
+        "identity), 'host' (its host's) or one identity name (letters, digits, '-', '_')",
+        sec.file(), identity);
+  }
+  return out;
+}
+
 HostsConfig FromConfig(const Config& cfg) {
   HostsConfig out;
   out.file = cfg.file();
@@ -103,6 +123,7 @@ HostsConfig FromConfig(const Config& cfg) {
     out.domain =
         static_cast<int>(dds_section.GetInt("domain", Range::Between(0, dds::kMaxDomainId)));
   }
+  if (dds_section.Has("security")) out.security = ReadSecurity(dds_section.Section("security"));
   std::optional<dds::DiscoveryServers> explicit_servers;
   if (dds_section.Has("discovery_server")) {
     explicit_servers = dds::DiscoveryServers::Parse(dds_section.GetString("discovery_server"),
@@ -144,6 +165,16 @@ HostsConfig FromConfig(const Config& cfg) {
   } else if (!from_hosts.servers.empty()) {
     out.discovery_servers = from_hosts;
   }
+  if (out.security && out.discovery_servers) {
+    // Measured with Debian's Fast DDS 2.9.1: a Discovery Server of secure clients (the server
+    // with an identity of the same folder, or without) knew 0 participants and the loop never
+    // started. eProsima documented a secure Discovery Server from Fast DDS 2.10 on.
+    Fail(
+        "{}: dds.security with Discovery Servers: Fast DDS 2.9 cannot run a Discovery Server "
+        "for DDS Security participants; use the profile's own discovery (multicast on a LAN, "
+        "initial peers) with dds.security (docs/security.md)",
+        cfg.file());
+  }
   cfg.CheckNoUnknownKeys();
   return out;
 }
@@ -157,6 +188,18 @@ HostsConfig HostsConfig::Load(const std::filesystem::path& path) {
 
 HostsConfig HostsConfig::Parse(const std::string& yaml, const std::string& origin) {
   return FromConfig(Config::Parse(yaml, origin));
+}
+
+std::string HostsSecurity::IdentityOf(const std::string& kind, const std::string& host) const {
+  switch (identity) {
+    case Identity::kService:
+      return kind;
+    case Identity::kHost:
+      return kind == "launch" ? kind : host;
+    case Identity::kFixed:
+      return name;
+  }
+  return name;
 }
 
 const HostSpec* HostsConfig::Find(const std::string& host) const {

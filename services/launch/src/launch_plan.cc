@@ -86,10 +86,16 @@ LaunchPlan PlanLaunch(const HostsConfig& config, const PlanOptions& options) {
     if (!options.dart.empty()) return options.dart;
     return std::string("dart");
   };
-  // What every process on the bus shares.
-  auto bus = [&](std::vector<std::string>& c) {
+  // What every process on the bus shares, and its identity when the file has dds.security.
+  auto security = [&](std::vector<std::string>& c, const std::string& kind, const HostSpec& h) {
+    if (!config.security) return;
+    c.insert(c.end(), {"--security", config.security->dir, "--identity",
+                       config.security->IdentityOf(kind, h.name)});
+  };
+  auto bus = [&](std::vector<std::string>& c, const std::string& kind, const HostSpec& h) {
     c.insert(c.end(), {"--domain", std::to_string(domain), "--profile", config.profile});
     if (servers) c.insert(c.end(), {"--discovery-server", servers->ToString()});
+    security(c, kind, h);
   };
 
   std::vector<PlannedProcess> plan;
@@ -139,14 +145,18 @@ LaunchPlan PlanLaunch(const HostsConfig& config, const PlanOptions& options) {
             }
           }
         }
-        bus(p.command);
+        bus(p.command, kind, h);
         p.argv = HostArgv(h, p.command);
         plan.push_back(std::move(p));
       }
     }
   }
   if (plan.empty()) Fail("{}: nothing to start on the hosts chosen", config.file);
-  return LaunchPlan{std::move(plan), domain, config.profile, servers};
+  std::optional<dds::SecurityIdentity> own;
+  if (config.security) {
+    own = dds::SecurityIdentity{config.security->dir, config.security->IdentityOf("launch", "")};
+  }
+  return LaunchPlan{std::move(plan), domain, config.profile, servers, own};
 }
 
 }  // namespace dart::launch

@@ -16,6 +16,7 @@
 #include "dart/core/error.h"
 #include "dart/dds/participant.h"
 #include "dart/dds/pubsub.h"
+#include "dart/dds/security.h"
 #include "dart/dds/service.h"
 #include "dart/dds/shutdown_signal.h"
 #include "dart/dds/topics.h"
@@ -140,7 +141,9 @@ Launcher::~Launcher() {
 int Launcher::Run() {
   State& s = *state_;
   std::filesystem::create_directories(s.options.log_dir);
-  // The launcher's own eye on the bus, with the same domain, profile and servers as the rest.
+  // The launcher's own eye on the bus, with the same domain, profile, servers and credentials as
+  // the rest.
+  if (s.launch.security) dds::SetSecurity(*s.launch.security);
   auto participant = dds::Participant::Create({.domain_id = s.launch.domain,
                                                .profile = s.launch.profile,
                                                .name = "dart launch",

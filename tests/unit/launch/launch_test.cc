@@ -123,6 +123,52 @@ TEST(LaunchPlan, NetnsPrefixIsAnArgumentListAndOverridesReachEveryService) {
   EXPECT_TRUE(Contains(e.argv, "77"));
 }
 
+// The identity after --identity in a command ("" when it has none).
+std::string IdentityIn(const std::vector<std::string>& command) {
+  auto it = std::find(command.begin(), command.end(), "--identity");
+  return it == command.end() || it + 1 == command.end() ? "" : *(it + 1);
+}
+
+TEST(LaunchPlan, SecurityGivesEachProcessItsIdentity) {
+  auto plan_with = [](const std::string& security) {
+    const std::string yaml =
+        "pipeline: pipeline/ci.yaml\n"
+        "dds: {profile: secure, security: " +
+        security +
+        "}\n"
+        "hosts:\n"
+        "  - {name: head, services: [archive, trainer, generator, orchestrator, monitor]}\n"
+        "  - {name: gpu-a, services: [evaluator], evaluators: 2}\n";
+    return PlanLaunch(HostsConfig::Parse(yaml, "hosts.yaml"), {});
+  };
+  const LaunchPlan by_service = plan_with("{dir: /etc/dart/pki}");
+  std::vector<std::string> identities;
+  for (const auto& p : by_service.processes) {
+    identities.push_back(p.name + "=" + IdentityIn(p.command));
+    EXPECT_TRUE(Contains(p.command, "/etc/dart/pki")) << p.name;
+    EXPECT_TRUE(Contains(p.command, "secure")) << p.name;
+  }
+  EXPECT_EQ(identities,
+            (std::vector<std::string>{"archive=archive", "trainer=trainer", "generator=generator",
+                                      "evaluator-0=evaluator", "evaluator-1=evaluator",
+                                      "orchestrator=orchestrator", "monitor=monitor"}));
+  ASSERT_TRUE(by_service.security.has_value());
+  EXPECT_EQ(by_service.security->name, "launch");
+  EXPECT_EQ(by_service.security->dir, "/etc/dart/pki");
+
+  const LaunchPlan by_host = plan_with("{dir: /pki, identity: host}");
+  EXPECT_EQ(IdentityIn(by_host.processes[0].command), "head");
+  EXPECT_EQ(IdentityIn(by_host.processes[3].command), "gpu-a");
+  EXPECT_EQ(by_host.security->name, "launch");
+  const LaunchPlan fixed = plan_with("{dir: /pki, identity: lab}");
+  EXPECT_EQ(IdentityIn(fixed.processes[3].command), "lab");
+  EXPECT_EQ(fixed.security->name, "lab");
+  // Without dds.security nothing is added (the launcher's own flags, if any, are inherited).
+  const LaunchPlan plain = PlanLaunch(HostsConfig::Parse(Hosts(), "hosts.yaml"), {});
+  EXPECT_FALSE(plain.security.has_value());
+  EXPECT_EQ(IdentityIn(plain.processes[0].command), "");
+}
+
 TEST(HostsConfig, BadFilesSayWhatAndWhere) {
   EXPECT_NE(Error(Hosts("  - {name: c, services: [evaluater]}\n"))
                 .find("host 'c': unknown service 'evaluater'"),
@@ -152,6 +198,18 @@ TEST(HostsConfig, BadFilesSayWhatAndWhere) {
             std::string::npos);
   EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {discovery_server: ';;'}\nhosts: []\n")
                 .find("names no server"),
+            std::string::npos);
+  EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {security: {dir: /p, identity: 'a b'}}\n"
+                  "hosts: []\n")
+                .find("dds.security.identity 'a b': expected 'service'"),
+            std::string::npos);
+  EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {discovery_server: '10.0.0.1',\n"
+                  "  security: {dir: /p}}\n" +
+                  Hosts().substr(Hosts().find("hosts:")))
+                .find("Fast DDS 2.9 cannot run a Discovery Server"),
+            std::string::npos);
+  EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {security: {identity: host}}\nhosts: []\n")
+                .find("dir"),
             std::string::npos);
   EXPECT_THROW(HostsConfig::Load("/nonexistent/hosts.yaml"), dart::Error);
 }

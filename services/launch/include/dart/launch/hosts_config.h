@@ -24,6 +24,25 @@ struct HostDiscovery {
   bool backup = false;  // BACKUP kind: discovery state kept in the host's working directory
 };
 
+// DDS Security for every process `dart launch` starts (dds.security of the hosts file): the
+// security folder (`dart security init`, the same path on every host) and which of its
+// identities each process uses.
+struct HostsSecurity {
+  enum class Identity {
+    kService,  // each process its kind's: archive, ..., evaluator, monitor; the launcher
+               // "launch" (the names `dart security init DIR` makes by default)
+    kHost,     // each process its host's name; the launcher "launch"
+    kFixed,    // one identity (`name`) for every process and the launcher
+  };
+  std::string dir;
+  Identity identity = Identity::kService;
+  std::string name;  // kFixed's
+
+  // The identity of a process of `kind` ("archive", "evaluator", "discovery", "launch", ...) on
+  // `host`.
+  std::string IdentityOf(const std::string& kind, const std::string& host) const;
+};
+
 struct HostSpec {
   std::string name;                   // [A-Za-z0-9_-]+, unique
   std::vector<std::string> remote;    // the prefix of every command line ({} = this host)
@@ -46,7 +65,8 @@ struct HostsConfig {
   // Discovery Servers of every process: `dds.discovery_server` (the ROS_DISCOVERY_SERVER syntax)
   // when given, else the hosts' `discovery` entries; nullopt: the profile's discovery.
   std::optional<dds::DiscoveryServers> discovery_servers;
-  std::string dart;  // the dart program ("" = the launcher's own)
+  std::string dart;                       // the dart program ("" = the launcher's own)
+  std::optional<HostsSecurity> security;  // dds.security; nullopt: the launcher's own, if any
   std::vector<HostSpec> hosts;
 
   static HostsConfig Load(const std::filesystem::path& path);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dart/dds/security.h"
 #include "dart/launch/hosts_config.h"
 
 namespace dart::launch {
@@ -37,6 +38,9 @@ struct LaunchPlan {
   int domain = 0;
   std::string profile;
   std::optional<dds::DiscoveryServers> discovery_servers = std::nullopt;
+  // The launcher's own identity when the hosts file has dds.security (every process's
+  // --security/--identity are in its command).
+  std::optional<dds::SecurityIdentity> security = std::nullopt;
 };
 
 // Throws dart::Error for a host name not in the file, or a bad loop configuration.
