@@ -57,6 +57,7 @@ endif()
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
+add_subdirectory(deploy)
 add_subdirectory(apps)
 
 if(DART_BUILD_BENCHMARKS)
