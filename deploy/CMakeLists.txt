@@ -4,7 +4,7 @@
 # (the sim bridge). docs/deploy.md. deploy/systemd/ holds the services' systemd units.
 dart_library(deploy
   SOURCES src/deploy_config.cc src/low_cmd.cc src/reference.cc src/state_machine.cc
-          src/realtime.cc src/network.cc src/deploy_runner.cc
+          src/realtime.cc src/network.cc src/deploy_runner.cc src/sim_bridge.cc
   DEPS dart::core dart::robot dart::motion dart::sim dart::dds dart::archive dart::idl_unitree_hg
        dart::idl_deploy Threads::Threads
   PRIVATE_DEPS spdlog::spdlog fmt::fmt)

@@ -20,10 +20,12 @@ phases:
 gains:
   kp_scale: 1.0        # x the joint table's kp (configs/robots/g1_29dof_robot.xml, docs/robot.md)
   kd_scale: 1.0        # x the joint table's kd
+  leg_kp_scale: 1.0    # further x on legs and waist (motors 0-14): in MuJoCo plain PD holds the
+  leg_kd_scale: 1.0    #   G1 standing with kp x10, not with x1 or x3 (docs/deploy.md)
 limits:                # any of these sends the robot to damping at once
   state_timeout_s: 0.05       # LowState older than this (its tick not advancing) is stale
   target_margin: 0.05         # rad: targets are clamped this far inside each joint's range
-  soft_limit_margin: 0.02     # rad: a measured joint closer than this to its range's ends
+  soft_limit_margin: 0.02     # rad: a measured joint closer than this to its range's ends (< 0: beyond)
   max_joint_velocity: 10.0    # rad/s, any joint (SDK termination: 10)
   max_torque_fraction: 0.95   # |tau_est| beyond this fraction of the joint's effort limit
   max_tilt: 1.0               # rad between the pelvis z axis and the vertical (SDK: 1 rad)

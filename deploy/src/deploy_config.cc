@@ -30,15 +30,17 @@ DeployConfig DeployConfig::FromConfig(const Config& root) {
   p.damping_kd = ph.GetDouble("damping_kd", p.damping_kd, Range::Between(0, 50));
 
   const Config g = root.Section("gains", true);
-  c.gains.kp_scale = g.GetDouble("kp_scale", c.gains.kp_scale, Range::Between(0, 2));
-  c.gains.kd_scale = g.GetDouble("kd_scale", c.gains.kd_scale, Range::Between(0, 2));
+  c.gains.kp_scale = g.GetDouble("kp_scale", c.gains.kp_scale, Range::Between(0, 4));
+  c.gains.kd_scale = g.GetDouble("kd_scale", c.gains.kd_scale, Range::Between(0, 4));
+  c.gains.leg_kp_scale = g.GetDouble("leg_kp_scale", c.gains.leg_kp_scale, Range::Between(0, 10));
+  c.gains.leg_kd_scale = g.GetDouble("leg_kd_scale", c.gains.leg_kd_scale, Range::Between(0, 10));
 
   const Config l = root.Section("limits", true);
   LimitConfig& b = c.limits;
   b.state_timeout_s = l.GetDouble("state_timeout_s", b.state_timeout_s, Range::Between(0.004, 2));
   b.target_margin = l.GetDouble("target_margin", b.target_margin, Range::Between(0, 0.5));
   b.soft_limit_margin =
-      l.GetDouble("soft_limit_margin", b.soft_limit_margin, Range::Between(0, 0.5));
+      l.GetDouble("soft_limit_margin", b.soft_limit_margin, Range::Between(-0.2, 0.5));
   b.max_joint_velocity =
       l.GetDouble("max_joint_velocity", b.max_joint_velocity, Range::Between(0.1, 100));
   b.max_torque_fraction =

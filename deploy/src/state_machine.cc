@@ -34,8 +34,9 @@ StateMachine::StateMachine(const DeployConfig& config, const robot::JointTable& 
     : config_(config), reference_(reference) {
   for (int j = 0; j < kNumMotors; ++j) {
     const auto i = static_cast<size_t>(j);
-    kp_[i] = joints[j].kp * config.gains.kp_scale;
-    kd_[i] = joints[j].kd * config.gains.kd_scale;
+    const bool leg = j < kNumLegMotors;
+    kp_[i] = joints[j].kp * config.gains.kp_scale * (leg ? config.gains.leg_kp_scale : 1.0);
+    kd_[i] = joints[j].kd * config.gains.kd_scale * (leg ? config.gains.leg_kd_scale : 1.0);
     lower_[i] = joints[j].lower + config.limits.soft_limit_margin;
     upper_[i] = joints[j].upper - config.limits.soft_limit_margin;
     torque_bound_[i] = joints[j].effort * config.limits.max_torque_fraction;

@@ -34,6 +34,11 @@ struct PhaseConfig {
 struct GainConfig {
   double kp_scale = 1.0;  // x the joint table's kp (configs/robots, docs/robot.md)
   double kd_scale = 1.0;  // x the joint table's kd
+  // Further factors on the legs and waist (motors 0..14): the table's gains (BeyondMimic's, made
+  // for a policy) do not hold the G1 standing under plain PD in MuJoCo; kp x10 does
+  // (tests/integration/deploy).
+  double leg_kp_scale = 1.0;
+  double leg_kd_scale = 1.0;
 };
 
 // Bounds that send the deploy to damping at once (SDK terminations, facts.md).

@@ -13,6 +13,7 @@ namespace dart::deploy {
 
 inline constexpr int kNumMotors = 29;      // the G1's 29 joints, unitree_sdk2 motor order
 inline constexpr int kNumMotorSlots = 35;  // LowCmd_/LowState_ carry 35
+inline constexpr int kNumLegMotors = 15;   // legs 0..11 and waist 12..14
 
 using MotorArray = std::array<double, kNumMotors>;
 
