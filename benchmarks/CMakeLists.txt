@@ -28,3 +28,7 @@ target_link_libraries(pool_bench PRIVATE dart::service_orchestrator dart::servic
 target_compile_definitions(pool_bench PRIVATE DART_SOURCE_DIR="${DART_SOURCE_DIR}"
                                               DART_BIN="${CMAKE_BINARY_DIR}/bin/dart")
 add_dependencies(pool_bench dart)
+
+# The deploy's 500 Hz loop: wake-up latency p50 / p99 / max (docs/benchmarks.md).
+add_executable(deploy_bench deploy_bench.cc)
+target_link_libraries(deploy_bench PRIVATE dart::deploy dart::robot benchmark::benchmark dart_warnings)

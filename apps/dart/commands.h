@@ -26,5 +26,6 @@ void AddSeedsCommands(CLI::App& app);       // dart seeds make|check|panel|evalu
 void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart generate
 void AddArchiveCommands(CLI::App& app);     // dart archive show|export|add
 void AddReportCommand(CLI::App& app);       // dart report
+void AddDeployCommands(CLI::App& app);      // dart deploy, dart sim-bridge
 
 }  // namespace dart::cli

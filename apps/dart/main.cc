@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   dart::cli::AddSecurityCommands(app);
   dart::cli::AddMotionCommands(app);
   dart::cli::AddRobotCommands(app);
+  dart::cli::AddDeployCommands(app);
 
   dart::cli::RequireFiniteNumbers(app);
   return dart::cli::RunCommandLine(app, argc, argv);

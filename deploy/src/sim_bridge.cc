@@ -42,6 +42,7 @@ struct SimBridge::Impl {
       scene.ResetToDefault();
     }
     pelvis = scene.ids().bodies.pelvis;
+    band_body = scene.BodyId(options.band.body);
   }
 
   dds::Subscriber<LowCmdT>::Callbacks Callbacks() {
@@ -72,9 +73,12 @@ struct SimBridge::Impl {
   void ApplyBand() {
     if (!options.band.enabled) return;
     const mjData* d = scene.data();
-    const Eigen::Vector3d x(d->xpos[3 * pelvis], d->xpos[3 * pelvis + 1], d->xpos[3 * pelvis + 2]);
-    const int dof = scene.ids().root_dof;
-    const Eigen::Vector3d v(d->qvel[dof], d->qvel[dof + 1], d->qvel[dof + 2]);
+    const int b = band_body;
+    const Eigen::Vector3d x(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+    // The body's linear velocity in the world frame at its origin.
+    double vel[6];
+    mj_objectVelocity(scene.model(), d, mjOBJ_BODY, b, vel, 0);
+    const Eigen::Vector3d v(vel[3], vel[4], vel[5]);
     const Eigen::Vector3d delta = options.band.anchor - x;
     const double dist = delta.norm();
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
@@ -85,7 +89,7 @@ struct SimBridge::Impl {
           dir;
     }
     mjData* md = scene.mutable_data();
-    for (int i = 0; i < 3; ++i) md->xfrc_applied[6 * pelvis + i] = f[i];
+    for (int i = 0; i < 3; ++i) md->xfrc_applied[6 * b + i] = f[i];
   }
 
   void Record() {
@@ -145,7 +149,7 @@ struct SimBridge::Impl {
   SimBridgeStats stats;
   dds::Subscriber<LowCmdT> lowcmd;
   unitree_hg::msg::dds_::LowState_ state;
-  int pelvis = -1;
+  int pelvis = -1, band_body = -1;
   double held_s = 0;
   std::vector<std::array<double, 43>> rows;
 };

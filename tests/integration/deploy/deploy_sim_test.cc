@@ -12,10 +12,13 @@
 #include "dart/deploy/deploy_runner.h"
 #include "dart/deploy/sim_bridge.h"
 #include "dart/fitness/fitness_function.h"
+#include "dart/motion/clip_io.h"
+#include "dart/motion/resample.h"
 #include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_maker.h"
 #include "dart/sim/fall_detector.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/test_support/shared_data.h"
 #include "dart/test_support/test_domain.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
@@ -188,6 +191,39 @@ TEST(DeployToSim, ASeedFallsWhenThePlaybackTrackerFalls) {
   EXPECT_NEAR(deploy_error, playback_error, 0.1 * playback_error);
 }
 
+// A 4 s window of the shared LAFAN1 walk (resampled to 50 fps) streamed to the robot hanging
+// from the elastic band, the safe first test of docs/deploy.md: the joints follow it.
+TEST(DeployToSim, AWalkWindowIsFollowedOnTheElasticBand) {
+  const motion::Clip walk =
+      motion::Resample(motion::ReadLafanCsv(test_support::LafanWalkCsv(), 30.0), 50.0);
+  const motion::Clip window = motion::SliceFrames(walk, 500, 701);  // 10 s in, 4 s
+  DeployConfig config = SimConfig();
+  config.phases.soft_start_s = 1.0;
+  SimBridgeOptions bridge;
+  bridge.band.enabled = true;
+  // Standing until the deploy connects: limp on the band, the waist pitch sags past its soft
+  // limit (0.502 rad > 0.500) and the deploy rightly damps during the soft start.
+  bridge.hold_until_command = true;
+  const Outcome o = DeployToSim(window, config, bridge);
+  EXPECT_FALSE(o.deploy.faulted);
+  const double stream_start = o.deploy.stream_start_tick / 1000.0 - o.bridge.held_s;
+  const int first = static_cast<int>(std::lround(stream_start * 50));
+  ASSERT_GT(o.recording.frames(), first + window.frames());
+  double legs = 0, arms = 0;
+  for (int t = 0; t < window.frames(); ++t) {
+    const auto e = (o.recording.joint_pos.row(first + t) - window.joint_pos.row(t)).cwiseAbs();
+    legs += e.head(12).mean();
+    arms += e.tail(14).mean();
+  }
+  legs /= window.frames();
+  arms /= window.frames();
+  std::cout << "walk window on the band: joint error legs " << legs << " rad, arms " << arms
+            << " rad (mean over " << window.frames() << " frames)\n";
+  // Measured: legs 0.0196 rad, arms 0.0270 rad; bounds 30 % above.
+  EXPECT_LT(legs, 0.026);
+  EXPECT_LT(arms, 0.035);
+}
+
 // The elastic band holds a limp robot (no LowCmd) up; a LowCmd with a bad CRC is never applied.
 TEST(SimBridge, ElasticBandHoldsALimpRobotAndBadCrcIsIgnored) {
   auto participant = dds::testing::LoopbackParticipant("sim-bridge-band");
@@ -220,7 +256,7 @@ TEST(SimBridge, ElasticBandHoldsALimpRobotAndBadCrcIsIgnored) {
   const double z = rec.root_pos(rec.frames() - 1, 2);
   std::cout << "elastic band: pelvis " << rec.root_pos(0, 2) << " -> " << z << " m in "
             << stats.sim_time << " s\n";
-  EXPECT_GT(z, 1.2) << "lifted towards the band's anchor (measured 1.41 m after 2 s)";
+  EXPECT_GT(z, 1.2) << "lifted towards the band's anchor (measured 1.36 m after 2 s)";
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 // and at rate_hz it publishes LowState_ (IMU from the pelvis, motor states with the applied
 // torque as tau_est, tick = simulated ms, mode_machine 5 as the 29-DoF G1, the CRC). A LowCmd
 // whose CRC is wrong is ignored and counted. Optional: unitree_mujoco's elastic band (a spring
-// and damper pulling the pelvis towards an anchor), and a recording of what the robot did at
+// and damper pulling the torso towards an anchor), and a recording of what the robot did at
 // 50 fps written as an npz rollout that `dart render` draws.
 #pragma once
 
@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "dart/dds/participant.h"
 #include "dart/motion/clip.h"
@@ -24,6 +25,7 @@ namespace dart::deploy {
 
 struct ElasticBand {
   bool enabled = false;
+  std::string body = "torso_link";  // where it pulls (unitree_mujoco: the torso)
   Eigen::Vector3d anchor{0, 0, 3};  // m, world (unitree_mujoco's point)
   double length = 0.0;              // m, rest length
   double stiffness = 200.0;         // N/m
