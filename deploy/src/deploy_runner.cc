@@ -74,7 +74,9 @@ RunResult RunDeploy(const JointReference& reference, const robot::JointTable& jo
   const double t0 = MonotonicSeconds();
   StateMailbox mailbox;
   std::atomic<uint64_t> received{0}, bad_crc{0};
-  std::atomic<bool> confirm{false}, estop{false};
+  // Shared with the stdin reader, which outlives this call (a blocking read cannot be stopped).
+  auto confirm = std::make_shared<std::atomic<bool>>(false);
+  std::atomic<bool> estop{false};
 
   dds::Publisher<LowCmdT> lowcmd(participant, dds::topics::kLowCmd, dds::TopicClass::kRealtime);
   dds::Publisher<StatusT> status(participant, kStatusTopic, dds::TopicClass::kGoals);
@@ -99,7 +101,7 @@ RunResult RunDeploy(const JointReference& reference, const robot::JointTable& jo
       estop.store(true);
       spdlog::warn("deploy: e-stop from {}", c.sender().to_string());
     } else {
-      confirm.store(true);
+      confirm->store(true);
       spdlog::info("deploy: confirmation from {}", c.sender().to_string());
     }
   };
@@ -107,9 +109,9 @@ RunResult RunDeploy(const JointReference& reference, const robot::JointTable& jo
                                      command_cb);
   if (options.stdin_confirm) {
     // Detached: a blocking read cannot be interrupted; it ends with the process.
-    std::thread([&confirm] {
+    std::thread([confirm] {
       std::string line;
-      while (std::getline(std::cin, line)) confirm.store(true);
+      while (std::getline(std::cin, line)) confirm->store(true);
     }).detach();
   }
 
@@ -179,7 +181,7 @@ RunResult RunDeploy(const JointReference& reference, const robot::JointTable& jo
       }
       if (fresh) machine.OnLowState(when, state);
       Inputs in;
-      in.confirm = options.auto_confirm || confirm.exchange(false);
+      in.confirm = options.auto_confirm || confirm->exchange(false);
       in.estop = estop.load();
       in.interrupt = dds::ShutdownSignal::Requested();
       const Output& out = machine.Step(now, in);

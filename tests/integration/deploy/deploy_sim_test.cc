@@ -40,7 +40,19 @@ DeployConfig SimConfig() {
   c.phases.hold_min_s = 0.2;
   c.phases.hold_last_s = 0.2;
   c.phases.damping_s = 0.1;
+  // The staleness bound itself is tested in deploy_runner_test (50 ms); here a stall of the shared
+  // machine must not end a 30 s run (one run of AStandingClipIsHeld in five faulted at 9 s,
+  // right after a build, reason not captured: most likely a LowState gap over 50 ms).
+  c.limits.state_timeout_s = 0.2;
   return c;
+}
+
+// The reason of the first fault, for failure messages.
+std::string FaultReason(const RunResult& r) {
+  for (const auto& t : r.transitions) {
+    if (t.fault) return t.reason.data();
+  }
+  return "";
 }
 
 struct Outcome {
@@ -67,6 +79,7 @@ Outcome DeployToSim(const motion::Clip& clip, const DeployConfig& config,
   stop.store(true);
   sim.join();
   out.recording = bridge.Recording();
+  if (out.deploy.faulted) std::cout << "deploy fault: " << FaultReason(out.deploy) << "\n";
   return out;
 }
 

@@ -193,6 +193,38 @@ TEST(DeployRunner, EStopTopicSendsItToDamping) {
   EXPECT_TRUE(result.faulted);
 }
 
+// Without --yes nothing moves until the operator confirms on the command topic: it stays in zero
+// torque, then a DEPLOY_CONFIRM starts the soft start, a second one the stream.
+TEST(DeployRunner, OperatorConfirmsOnTheCommandTopic) {
+  auto participant = dds::testing::LoopbackParticipant("deploy-confirm-test");
+  FakeRobotWriter robot(participant);
+  dds::Publisher<dart::msg::DeployCommandPubSubType> commands(participant, kCommandTopic,
+                                                              dds::TopicClass::kWork);
+  const JointReference reference(Standing(25), Joints(), 0.05);  // 0.48 s
+  RunOptions options = FastOptions(participant);
+  options.auto_confirm = false;
+  RunResult result;
+  std::thread deploy([&] { result = RunDeploy(reference, Joints(), options); });
+  dart::msg::DeployCommand confirm;
+  confirm.kind(dart::msg::DEPLOY_CONFIRM);
+  confirm.sender("test");
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  commands.Write(confirm);  // zero_torque -> soft_start
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  commands.Write(confirm);  // hold -> stream
+  deploy.join();
+  EXPECT_FALSE(result.faulted);
+  const std::vector<DeployState> order = {
+      DeployState::kZeroTorque, DeployState::kSoftStart, DeployState::kHold, DeployState::kStream,
+      DeployState::kHoldLast,   DeployState::kDamping,   DeployState::kDone};
+  ASSERT_EQ(result.transitions.size(), order.size());
+  for (size_t i = 0; i < order.size(); ++i) EXPECT_EQ(result.transitions[i].to, order[i]) << i;
+  // Zero torque lasted until the first confirmation (measured 0.58-0.59 s), hold until the
+  // second (0.30 s).
+  EXPECT_GT(result.transitions[1].time - result.transitions[0].time, 0.45);
+  EXPECT_GT(result.transitions[3].time - result.transitions[2].time, 0.25) << "waited in hold";
+}
+
 TEST(DeployRunner, YesIsRefusedOnTheRobotsDomain) {
   RunOptions o;
   o.auto_confirm = true;
