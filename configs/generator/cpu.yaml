@@ -18,16 +18,21 @@ model:
   flat_layers: 4
 
 train:
-  # An estimate, not yet a measured whole run: 5,000 steps took 41 min on the idle 2-core
-  # machine without allocator settings (issue 16), and the settings the generator commands now
-  # apply cut a 100-step run by 18 % there (30.3 -> 24.9 s), so 6,000 steps come to about 40
-  # min. Contended by two other builds, 500 steps took 346-448 s (docs/generator.md).
-  steps: 6000
+  # Measured (docs/generator.md, "The full budget"): uncontended, 1,500 steps take 275 s on the
+  # 2-core machine with the allocator settings the generator commands apply, so 9,000 steps take
+  # about 28 minutes (29.2 min in a partly contended run), inside the issue's 60. A half-cosine
+  # learning rate to 9,000 steps tracked 6 of 20 novel-goal clips to the end in physics against 2
+  # of 20 at a constant 1e-3 (6,000 steps).
+  steps: 9000
   batch: 16
   lr: 0.001
+  lr_schedule: cosine
 
 sample:
   max_frames: 1500
   # A Gaussian low-pass filter of the finished clip (frames): on a 500-step generator it
   # lengthened the time the wbc tracker follows a clip 3.5x (0.60 -> 2.09 s, docs/generator.md).
   smooth_sigma: 3
+  # End the clip once the box rests on the floor (the set-down) instead of at max_frames: with
+  # the 9,000-step generator 7 of 20 clips ended at 6.3-9.6 s (the seeds: 6.1-7.6 s).
+  stop: rest
