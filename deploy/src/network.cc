@@ -68,8 +68,16 @@ std::string ProfileFor(const NetworkConfig& network) {
 
 std::shared_ptr<dds::Participant> MakeParticipant(const NetworkConfig& network,
                                                   const std::string& name) {
-  return dds::Participant::Create(
-      {.domain_id = network.domain, .profile = ProfileFor(network), .name = name});
+  const std::string profile = ProfileFor(network);
+  auto participant =
+      dds::Participant::Create({.domain_id = network.domain, .profile = profile, .name = name});
+  // Fast DDS read the interface's profile file when the participant was made; a file
+  // ProfileFor wrote is not left behind in the temporary folder.
+  if (!network.interface.empty() && profile != "loopback") {
+    std::error_code ignored;
+    std::filesystem::remove(profile, ignored);
+  }
+  return participant;
 }
 
 }  // namespace dart::deploy

@@ -38,7 +38,7 @@ struct HostsSecurity {
   Identity identity = Identity::kService;
   std::string name;  // kFixed's
 
-  // The identity of a process of `kind` ("archive", "evaluator", "discovery", "launch", ...) on
+  // The identity of a process of `kind` ("archive", "evaluator", "monitor", "launch", ...) on
   // `host`.
   std::string IdentityOf(const std::string& kind, const std::string& host) const;
 };
