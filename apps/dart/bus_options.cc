@@ -4,6 +4,7 @@
 
 #include "dart/core/error.h"
 #include "dart/dds/discovery.h"
+#include "dart/dds/initial_peers.h"
 #include "dart/dds/security.h"
 #include "dart/dds/statistics.h"
 
@@ -27,6 +28,25 @@ void AddDiscoveryServerOption(CLI::App* cmd) {
           "", "discovery server list"))
       ->each([](const std::string& value) {
         dds::SetDiscoveryServersFlag(dds::DiscoveryServers::Parse(value, "--discovery-server"));
+      });
+  cmd->add_option("--initial-peers")
+      ->description(
+          "Hosts to announce this process's participants to (unicast discovery, no multicast, "
+          "no Discovery Server): IPv4 addresses or host names separated by ';' (as "
+          "$DART_INITIAL_PEERS, which it overrides)")
+      ->type_name("LIST")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            try {
+              dds::InitialPeers::Parse(value, "--initial-peers");
+            } catch (const dart::Error& e) {
+              return e.what();
+            }
+            return "";
+          },
+          "", "initial peer list"))
+      ->each([](const std::string& value) {
+        dds::SetInitialPeersFlag(dds::InitialPeers::Parse(value, "--initial-peers"));
       });
   cmd->add_flag_callback(
       "--statistics", [] { dds::EnableStatistics(); },

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "dart/core/error.h"
 #include "dart/dds/discovery.h"
+#include "dart/dds/initial_peers.h"
 #include "dart/dds/shutdown_signal.h"
 #include "dart/launch/hosts_config.h"
 #include "dart/launch/launch_plan.h"
@@ -55,7 +56,8 @@ void AddLaunchCommand(CLI::App& app) {
         launch::PlanLaunch(config, {.hosts = args->hosts,
                                     .overrides = args->overrides,
                                     .dart = self.string(),
-                                    .discovery_servers = dds::DiscoveryServersFlag()});
+                                    .discovery_servers = dds::DiscoveryServersFlag(),
+                                    .initial_peers = dds::ProcessInitialPeers()});
     if (args->dry_run) {
       for (const auto& p : plan.processes) {
         std::string line;

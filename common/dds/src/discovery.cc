@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "dart/core/error.h"
+#include "ipv4.h"
 
 namespace dart::dds {
 namespace {
@@ -21,16 +22,6 @@ std::string_view Trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
   return s;
-}
-
-bool ValidHostName(std::string_view host) {
-  if (host.empty() || host.size() > 253) return false;
-  for (char c : host) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') {
-      return false;
-    }
-  }
-  return true;
 }
 
 DiscoveryServerAddress ParseEntry(std::string_view entry, int id, std::string_view origin) {
@@ -52,30 +43,11 @@ DiscoveryServerAddress ParseEntry(std::string_view entry, int id, std::string_vi
     }
     address.port = static_cast<uint16_t>(port);
   }
-  if (!ValidHostName(host)) {
+  if (!detail::ValidHostName(host)) {
     Fail("{}: server {} '{}': '{}' is not an IPv4 address or host name", origin, id, entry, host);
   }
   address.host = std::string(host);
   return address;
-}
-
-// The host as an IPv4 address (itself when it is one).
-std::string ResolveIPv4(const std::string& host) {
-  in_addr parsed{};
-  if (inet_pton(AF_INET, host.c_str(), &parsed) == 1) return host;
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* found = nullptr;
-  const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
-  if (rc != 0 || found == nullptr) {
-    Fail("Discovery Server host '{}': cannot resolve it to an IPv4 address ({})", host,
-         gai_strerror(rc));
-  }
-  char text[INET_ADDRSTRLEN] = {};
-  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof(text));
-  freeaddrinfo(found);
-  return text;
 }
 
 std::mutex& FlagMutex() {
@@ -88,6 +60,37 @@ std::optional<DiscoveryServers>& FlagValue() {
 }
 
 }  // namespace
+
+namespace detail {
+
+bool ValidHostName(std::string_view host) {
+  if (host.empty() || host.size() > 253) return false;
+  for (char c : host) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string ResolveIPv4(const std::string& host, std::string_view what) {
+  in_addr parsed{};
+  if (inet_pton(AF_INET, host.c_str(), &parsed) == 1) return host;
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (rc != 0 || found == nullptr) {
+    Fail("{} '{}': cannot resolve it to an IPv4 address ({})", what, host, gai_strerror(rc));
+  }
+  char text[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof(text));
+  freeaddrinfo(found);
+  return text;
+}
+
+}  // namespace detail
 
 DiscoveryServers DiscoveryServers::Parse(std::string_view text, std::string_view origin) {
   DiscoveryServers out;
@@ -195,7 +198,7 @@ void ApplyDiscoveryServers(const DiscoveryServers& servers, DiscoveryRole role,
     eprosima::fastdds::rtps::RemoteServerAttributes remote;
     remote.guidPrefix = DiscoveryServerPrefix(s.id);
     Locator_t locator(LOCATOR_KIND_UDPv4, s.port);
-    IPLocator::setIPv4(locator, ResolveIPv4(s.host));
+    IPLocator::setIPv4(locator, detail::ResolveIPv4(s.host, "Discovery Server host"));
     remote.metatrafficUnicastLocatorList.push_back(locator);
     discovery.m_DiscoveryServers.push_back(remote);
   }

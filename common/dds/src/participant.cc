@@ -13,6 +13,7 @@
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/core/paths.h"
+#include "dart/dds/initial_peers.h"
 #include "dart/dds/security.h"
 #include "dart/dds/statistics.h"
 
@@ -205,6 +206,19 @@ std::shared_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   } else if (options.discovery_role == DiscoveryRole::kSuperClient &&
              protocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT) {
     protocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
+  }
+  // Unicast discovery to listed hosts (--initial-peers, $DART_INITIAL_PEERS, initial_peers.h).
+  if (const auto peers = ProcessInitialPeers()) {
+    if (discovery.servers) {
+      Fail(
+          "DDS participant '{}': both initial peers ({}) and Discovery Servers ({}, {}) are "
+          "given; a Discovery Server client ignores initial peers: choose one",
+          options.name, peers->ToString(), discovery.servers->ToString(),
+          ToString(discovery.source));
+    }
+    ApplyInitialPeers(*peers, options.profile, qos);
+    spdlog::debug("dds: participant '{}' announces itself to the initial peers {}", options.name,
+                  peers->ToString());
   }
   // Propagated so that a monitor can show where a participant runs.
   SetProperty(qos, "fastdds.physical_data.host", HostName());

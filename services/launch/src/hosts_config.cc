@@ -129,6 +129,17 @@ HostsConfig FromConfig(const Config& cfg) {
     explicit_servers = dds::DiscoveryServers::Parse(dds_section.GetString("discovery_server"),
                                                     cfg.file() + ": dds.discovery_server");
   }
+  if (dds_section.Has("initial_peers")) {
+    const std::string where = cfg.file() + ": dds.initial_peers";
+    const YAML::Node node = dds_section.node()["initial_peers"];
+    std::string list;
+    if (node.IsSequence()) {
+      for (const std::string& h : dds_section.GetStrings("initial_peers")) list += h + ";";
+    } else {
+      list = dds_section.GetString("initial_peers");
+    }
+    out.initial_peers = dds::InitialPeers::Parse(list, where);
+  }
   const std::vector<Config> hosts = cfg.Sections("hosts");
   if (hosts.empty()) Fail("{}: hosts: expected at least one host", cfg.file());
   std::set<std::string> names;
@@ -165,6 +176,12 @@ HostsConfig FromConfig(const Config& cfg) {
   } else if (!from_hosts.servers.empty()) {
     out.discovery_servers = from_hosts;
   }
+  if (out.initial_peers && out.discovery_servers) {
+    Fail(
+        "{}: dds.initial_peers and Discovery Servers ({}) are both given; a Discovery Server "
+        "client ignores initial peers: keep one",
+        cfg.file(), out.discovery_servers->ToString());
+  }
   if (out.security && out.discovery_servers) {
     // Measured with Debian's Fast DDS 2.9.1: a Discovery Server of secure clients (the server
     // with an identity of the same folder, or without) knew 0 participants and the loop never
@@ -172,7 +189,7 @@ HostsConfig FromConfig(const Config& cfg) {
     Fail(
         "{}: dds.security with Discovery Servers: Fast DDS 2.9 cannot run a Discovery Server "
         "for DDS Security participants; use the profile's own discovery (multicast on a LAN, "
-        "initial peers) with dds.security (docs/security.md)",
+        "dds.initial_peers) with dds.security (docs/security.md)",
         cfg.file());
   }
   cfg.CheckNoUnknownKeys();

@@ -80,6 +80,14 @@ LaunchPlan PlanLaunch(const HostsConfig& config, const PlanOptions& options) {
   const int domain = config.domain.value_or(loop.domain);
   const std::optional<dds::DiscoveryServers> servers =
       options.discovery_servers ? options.discovery_servers : config.discovery_servers;
+  const std::optional<dds::InitialPeers> peers =
+      options.initial_peers ? options.initial_peers : config.initial_peers;
+  if (peers && servers) {
+    Fail(
+        "{}: initial peers ({}) and Discovery Servers ({}) together: a Discovery Server client "
+        "ignores initial peers; keep one",
+        config.file, peers->ToString(), servers->ToString());
+  }
   auto dart_of = [&](const HostSpec& h) {
     if (!h.dart.empty()) return h.dart;
     if (!config.dart.empty()) return config.dart;
@@ -95,6 +103,7 @@ LaunchPlan PlanLaunch(const HostsConfig& config, const PlanOptions& options) {
   auto bus = [&](std::vector<std::string>& c, const std::string& kind, const HostSpec& h) {
     c.insert(c.end(), {"--domain", std::to_string(domain), "--profile", config.profile});
     if (servers) c.insert(c.end(), {"--discovery-server", servers->ToString()});
+    if (peers) c.insert(c.end(), {"--initial-peers", peers->ToString()});
     security(c, kind, h);
   };
 
@@ -156,7 +165,7 @@ LaunchPlan PlanLaunch(const HostsConfig& config, const PlanOptions& options) {
   if (config.security) {
     own = dds::SecurityIdentity{config.security->dir, config.security->IdentityOf("launch", "")};
   }
-  return LaunchPlan{std::move(plan), domain, config.profile, servers, own};
+  return LaunchPlan{std::move(plan), domain, config.profile, servers, peers, own};
 }
 
 }  // namespace dart::launch

@@ -144,6 +144,7 @@ int Launcher::Run() {
   // The launcher's own eye on the bus, with the same domain, profile, servers and credentials as
   // the rest.
   if (s.launch.security) dds::SetSecurity(*s.launch.security);
+  if (s.launch.initial_peers) dds::SetInitialPeersFlag(*s.launch.initial_peers);
   auto participant = dds::Participant::Create({.domain_id = s.launch.domain,
                                                .profile = s.launch.profile,
                                                .name = "dart launch",
@@ -155,11 +156,12 @@ int Launcher::Run() {
   };
   dds::Subscriber<dart::msg::ServiceStatusPubSubType> statuses(participant, dds::topics::kStatus,
                                                                dds::TopicClass::kStatus, callbacks);
-  s.Print(fmt::format("dart launch: {} process(es) on domain {}, profile {}{}", s.plan.size(),
-                      s.launch.domain, s.launch.profile,
-                      s.launch.discovery_servers
-                          ? ", Discovery Server(s) " + s.launch.discovery_servers->ToString()
-                          : std::string()));
+  s.Print(fmt::format(
+      "dart launch: {} process(es) on domain {}, profile {}{}", s.plan.size(), s.launch.domain,
+      s.launch.profile,
+      s.launch.discovery_servers ? ", Discovery Server(s) " + s.launch.discovery_servers->ToString()
+      : s.launch.initial_peers   ? ", initial peers " + s.launch.initial_peers->ToString()
+                                 : std::string()));
   std::optional<size_t> orchestrator;
   for (size_t i = 0; i < s.plan.size() && !dds::ShutdownSignal::Requested(); ++i) {
     const PlannedProcess& p = s.plan[i];

@@ -169,6 +169,38 @@ TEST(LaunchPlan, SecurityGivesEachProcessItsIdentity) {
   EXPECT_EQ(IdentityIn(plain.processes[0].command), "");
 }
 
+TEST(LaunchPlan, InitialPeersReachEveryProcessAndTheLauncher) {
+  const std::string yaml =
+      "pipeline: pipeline/ci.yaml\n"
+      "dds: {profile: secure, initial_peers: [10.1.0.1, 10.1.0.2], security: {dir: /pki}}\n" +
+      Hosts().substr(Hosts().find("hosts:"));
+  const HostsConfig c = HostsConfig::Parse(yaml, "hosts.yaml");
+  ASSERT_TRUE(c.initial_peers.has_value());
+  EXPECT_EQ(c.initial_peers->ToString(), "10.1.0.1;10.1.0.2");
+  const LaunchPlan plan = PlanLaunch(c, {});
+  ASSERT_TRUE(plan.initial_peers.has_value());
+  EXPECT_EQ(plan.initial_peers->ToString(), "10.1.0.1;10.1.0.2");
+  EXPECT_FALSE(plan.discovery_servers.has_value());
+  for (const auto& p : plan.processes) {
+    const auto at = std::find(p.command.begin(), p.command.end(), "--initial-peers");
+    ASSERT_NE(at, p.command.end()) << p.name;
+    EXPECT_EQ(*(at + 1), "10.1.0.1;10.1.0.2") << p.name;
+    EXPECT_FALSE(Contains(p.command, "--discovery-server")) << p.name;
+  }
+  // The launcher's own --initial-peers wins over the file's; a ';' string reads as the list.
+  const LaunchPlan over = PlanLaunch(c, {.initial_peers = dds::InitialPeers::Parse("h1", "flag")});
+  EXPECT_TRUE(Contains(over.processes[0].command, "h1"));
+  const HostsConfig as_text = HostsConfig::Parse(
+      "pipeline: pipeline/ci.yaml\ndds: {initial_peers: '10.1.0.1; 10.1.0.2'}\n" +
+          Hosts().substr(Hosts().find("hosts:")),
+      "hosts.yaml");
+  EXPECT_EQ(as_text.initial_peers, c.initial_peers);
+  // Servers named by the launcher and peers by the file: refused, not silently one of them.
+  EXPECT_THROW(
+      PlanLaunch(c, {.discovery_servers = dds::DiscoveryServers::Parse("10.1.0.9", "flag")}),
+      dart::Error);
+}
+
 TEST(HostsConfig, BadFilesSayWhatAndWhere) {
   EXPECT_NE(Error(Hosts("  - {name: c, services: [evaluater]}\n"))
                 .find("host 'c': unknown service 'evaluater'"),
@@ -210,6 +242,15 @@ TEST(HostsConfig, BadFilesSayWhatAndWhere) {
             std::string::npos);
   EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {security: {identity: host}}\nhosts: []\n")
                 .find("dir"),
+            std::string::npos);
+  EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {initial_peers: '10.0.0.1:7400'}\n" +
+                  Hosts().substr(Hosts().find("hosts:")))
+                .find("dds.initial_peers: '10.0.0.1:7400': give the host without a port"),
+            std::string::npos);
+  EXPECT_NE(Error("pipeline: pipeline/ci.yaml\ndds: {initial_peers: '10.0.0.1',\n"
+                  "  discovery_server: '10.0.0.1'}\n" +
+                  Hosts().substr(Hosts().find("hosts:")))
+                .find("dds.initial_peers and Discovery Servers"),
             std::string::npos);
   EXPECT_THROW(HostsConfig::Load("/nonexistent/hosts.yaml"), dart::Error);
 }

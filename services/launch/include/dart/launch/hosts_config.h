@@ -1,7 +1,8 @@
 // The hosts file (configs/hosts/<name>.yaml, docs/multi-host.md): which host runs which services
 // of the loop, how many evaluator processes each evaluator host runs and with how many worker
 // threads, how to reach a host (the remote prefix: "" for this host, `ssh HOST`, `ip netns exec
-// NS`), its working directory, and which hosts run a Discovery Server. A typed, validated reader:
+// NS`), its working directory, which hosts run a Discovery Server (or the initial peers every
+// process announces itself to), and DDS Security. A typed, validated reader:
 // unknown keys are errors naming the nearest known one.
 #pragma once
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "dart/dds/discovery.h"
+#include "dart/dds/initial_peers.h"
 
 namespace dart::launch {
 
@@ -65,6 +67,9 @@ struct HostsConfig {
   // Discovery Servers of every process: `dds.discovery_server` (the ROS_DISCOVERY_SERVER syntax)
   // when given, else the hosts' `discovery` entries; nullopt: the profile's discovery.
   std::optional<dds::DiscoveryServers> discovery_servers;
+  // Unicast discovery to these hosts for every process (`dds.initial_peers`: a ';' list or a
+  // YAML list of addresses); exclusive with Discovery Servers. nullopt: the profile's discovery.
+  std::optional<dds::InitialPeers> initial_peers;
   std::string dart;                       // the dart program ("" = the launcher's own)
   std::optional<HostsSecurity> security;  // dds.security; nullopt: the launcher's own, if any
   std::vector<HostSpec> hosts;

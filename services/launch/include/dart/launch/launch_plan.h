@@ -30,6 +30,8 @@ struct PlanOptions {
   std::string dart = "";                    // the dart program when neither file nor host names one
   // Discovery Servers instead of the file's (the launcher's --discovery-server).
   std::optional<dds::DiscoveryServers> discovery_servers = std::nullopt;
+  // Initial peers instead of the file's (the launcher's --initial-peers).
+  std::optional<dds::InitialPeers> initial_peers = std::nullopt;
 };
 
 struct LaunchPlan {
@@ -38,6 +40,7 @@ struct LaunchPlan {
   int domain = 0;
   std::string profile;
   std::optional<dds::DiscoveryServers> discovery_servers = std::nullopt;
+  std::optional<dds::InitialPeers> initial_peers = std::nullopt;
   // The launcher's own identity when the hosts file has dds.security (every process's
   // --security/--identity are in its command).
   std::optional<dds::SecurityIdentity> security = std::nullopt;
