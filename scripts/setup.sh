@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git cpp
   # middleware
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools  # unitree_sdk2's DDS: the wire test (tests/integration/wire)
   # physics, robot description, vision
   libmujoco-dev libqhull-dev liburdfdom-dev liburdfdom-headers-dev libopencv-dev libeigen3-dev
   # learning: libtorch on OpenBLAS (the reference BLAS is ~13x slower)
