@@ -24,6 +24,7 @@ struct PendingCommand {
   sim::PdCommand pd;
   uint64_t seq = 0;
   double arrival = 0;  // monotonic s
+  std::array<uint32_t, 4> reserve{};
 };
 
 }  // namespace
@@ -66,6 +67,7 @@ struct SimBridge::Impl {
       }
       ++pending.seq;
       pending.arrival = MonotonicSeconds();
+      pending.reserve = c.reserve();
     };
     return cb;
   }
@@ -202,8 +204,10 @@ SimBridgeStats SimBridge::Run(const std::atomic<bool>& stop) {
           command = s.pending.pd;
           applied_seq = s.pending.seq;
           ++s.stats.lowcmd_applied;
+          const double now = MonotonicSeconds();
           s.stats.max_apply_latency_s =
-              std::max(s.stats.max_apply_latency_s, MonotonicSeconds() - s.pending.arrival);
+              std::max(s.stats.max_apply_latency_s, now - s.pending.arrival);
+          if (s.options.on_apply) s.options.on_apply(s.pending.reserve, s.pending.arrival, now);
         }
       }
       s.ApplyBand();

@@ -10,9 +10,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,6 +49,11 @@ struct SimBridgeOptions {
   double duration_s = 0.0;       // > 0: stop after this much simulated time
   std::filesystem::path record;  // non-empty: write the rollout here at the end
   double record_fps = 50.0;
+  // Called by the physics loop when a LowCmd is first applied, with the command's reserve words
+  // (as its writer left them) and the monotonic seconds (MonotonicSeconds) of its arrival and of
+  // the step that applies it: how benchmarks/deploy_bench.cc measures write-to-apply latency.
+  std::function<void(const std::array<uint32_t, 4>& reserve, double arrival_s, double applied_s)>
+      on_apply;
 };
 
 struct SimBridgeStats {
