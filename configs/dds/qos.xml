@@ -81,7 +81,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
       </qos>
     </data_reader>
-    <!-- dart/eval/jobs, dart/eval/results: no job or result may be dropped (keep-all); clips are tens of KB, fragmented. -->
+    <!-- dart/eval/jobs, dart/eval/results: no job or result may be dropped (keep-all); clips are tens of KB, fragmented. Data sharing off: with it (Fast DDS's AUTO), a keep-all writer of unlimited history of a bounded type (dart/deploy/status's DeployTransition) failed its first write with OUT_OF_RESOURCES (Fast DDS 2.9.1); the unbounded job and result types never used it. -->
     <data_writer profile_name="dart_work_writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind><depth>1</depth></historyQos>
@@ -90,6 +90,7 @@
       <qos>
         <durability><kind>VOLATILE</kind></durability>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="dart_work_reader">
@@ -100,6 +101,7 @@
       <qos>
         <durability><kind>VOLATILE</kind></durability>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <!-- dart/models: checkpoints of megabytes; transient-local so a restarted evaluator gets the latest model; asynchronous publish so a write does not block on fragmenting. -->

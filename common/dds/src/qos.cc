@@ -54,6 +54,10 @@ void ApplyCommon(Qos& qos, const Common& common) {
   qos.resource_limits().max_instances = 0;
   qos.resource_limits().max_samples_per_instance = 0;
   qos.resource_limits().max_samples = 0;
+  // Keep-all with unlimited history cannot use data sharing's fixed shared pool: with Fast DDS's
+  // AUTO, a writer of a bounded type (DeployTransition, 372 bytes) failed its first write with
+  // OUT_OF_RESOURCES (Fast DDS 2.9.1). The unbounded types (jobs, results) never used it.
+  if (common.history == f::KEEP_ALL_HISTORY_QOS) qos.data_sharing().off();
 }
 
 }  // namespace

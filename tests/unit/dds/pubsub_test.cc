@@ -10,6 +10,7 @@
 #include "dart/dds/qos.h"
 #include "dart/dds/topics.h"
 #include "dart/test_support/test_domain.h"
+#include "deployPubSubTypes.h"
 #include "evalPubSubTypes.h"
 
 namespace dart::dds {
@@ -80,6 +81,7 @@ TEST(Qos, XmlProfilesAgreeWithCodeDefaults) {
     EXPECT_EQ(xml_writer.liveliness().kind, code_writer.liveliness().kind);
     EXPECT_EQ(xml_writer.liveliness().lease_duration, code_writer.liveliness().lease_duration);
     EXPECT_EQ(xml_writer.publish_mode().kind, code_writer.publish_mode().kind);
+    EXPECT_EQ(xml_writer.data_sharing().kind(), code_writer.data_sharing().kind());
 
     fdds::DataReaderQos xml_reader;
     ASSERT_EQ(participant->subscriber()->get_datareader_qos_from_profile(ReaderProfileName(c),
@@ -89,6 +91,7 @@ TEST(Qos, XmlProfilesAgreeWithCodeDefaults) {
     EXPECT_EQ(xml_reader.reliability().kind, code_reader.reliability().kind);
     EXPECT_EQ(xml_reader.durability().kind, code_reader.durability().kind);
     EXPECT_EQ(xml_reader.history().kind, code_reader.history().kind);
+    EXPECT_EQ(xml_reader.data_sharing().kind(), code_reader.data_sharing().kind());
     EXPECT_EQ(xml_reader.liveliness().kind, code_reader.liveliness().kind);
     EXPECT_EQ(xml_reader.liveliness().lease_duration, code_reader.liveliness().lease_duration);
     EXPECT_EQ(xml_reader.resource_limits().max_instances,
@@ -100,6 +103,26 @@ TEST(Qos, XmlProfilesAgreeWithCodeDefaults) {
   EXPECT_EQ(DefaultWriterQos(TopicClass::kWork).history().kind, fdds::KEEP_ALL_HISTORY_QOS);
   EXPECT_EQ(DefaultWriterQos(TopicClass::kModels).publish_mode().kind,
             fdds::ASYNCHRONOUS_PUBLISH_MODE);
+}
+
+// A bounded type (DeployTransition: bounded strings, 372 bytes) can be written on every class:
+// on the keep-all work class with data sharing left to Fast DDS (AUTO) its first write failed
+// with OUT_OF_RESOURCES.
+TEST(Qos, EveryClassTakesABoundedType) {
+  auto participant = LoopbackParticipant("bounded_test");
+  for (TopicClass c : {TopicClass::kStatus, TopicClass::kControl, TopicClass::kGoals,
+                       TopicClass::kWork, TopicClass::kModels, TopicClass::kRealtime}) {
+    SCOPED_TRACE(ClassName(c));
+    Publisher<dart::msg::DeployTransitionPubSubType> pub(participant,
+                                                         "dart/test/bounded_" + ClassName(c), c);
+    dart::msg::DeployTransition t;
+    t.seq(1);
+    t.from_state("hold");
+    t.to_state("stream");
+    t.reason("operator started");
+    EXPECT_NO_THROW(pub.Write(t));
+    EXPECT_NO_THROW(pub.Write(t));
+  }
 }
 
 TEST(PubSub, CallbackSubscriberAndTopicReuse) {
