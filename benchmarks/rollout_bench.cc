@@ -15,6 +15,10 @@
 //             the controller's cost (goal <= 2x bare physics)
 //   wbc_eval  the tracker as `dart eval --tracker wbc` runs it (the defaults: the dynamics filter
 //             in every Reset, then the controller)
+//   policy    the `policy` tracker with BeyondMimic's actor size (160 -> 512, 256, 128 -> 29,
+//             Eigen float): an untrained network whose last layer is zero, so it holds the
+//             default pose (it falls early on moving references; the cost per simulated second
+//             does not depend on the weights). Goal (issue 21): <= 1.3x bare physics
 // Counters (per simulated second of the rollout): bare_ms and track_ms (CPU ms), ratio =
 // track_ms / bare_ms, ratio_wall (the same on the wall clock), sim_s (simulated seconds per
 // rollout: a rollout that falls stops early), to_end (1: tracked to the end) and drift_mm (how
@@ -44,6 +48,7 @@
 #include "dart/core/config.h"
 #include "dart/filter/dynamics_filter.h"
 #include "dart/tracking/playback_tracker.h"
+#include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/rollout.h"
 #include "dart/tracking/wbc_tracker.h"
 
@@ -65,6 +70,14 @@ std::unique_ptr<dart::tracking::Tracker> MakeVariant(const std::string& variant,
     return std::make_unique<dart::tracking::WbcTracker>(
         dart::tracking::WbcTrackerOptions::FromConfig(
             dart::Config::Parse("filter: false\n", "<bench>")));
+  }
+  if (variant == "policy") {
+    dart::policy::MlpPolicy p =
+        dart::policy::MlpPolicy::Init(dart::policy::ObservationSet::kBeyondMimic, {512, 256, 128},
+                                      dart::sim::Scene(ref.scene).joints(), 1);
+    p.layers().back().weight.setZero();
+    p.layers().back().bias.setZero();
+    return std::make_unique<dart::tracking::PolicyTracker>(std::move(p));
   }
   return dart::tracking::MakeTracker("wbc");  // wbc_eval: the evaluator's defaults
 }
@@ -238,7 +251,7 @@ void BM_WorkerMemory(benchmark::State& state, const std::string& ref_name,
 
 int main(int argc, char** argv) {
   for (const std::string& ref : dart::bench::ReferenceNames()) {
-    for (const char* variant : {"playback", "wbc", "wbc_eval"}) {
+    for (const char* variant : {"playback", "wbc", "wbc_eval", "policy"}) {
       benchmark::RegisterBenchmark(fmt::format("BM_Track/{}/{}", ref, variant).c_str(), BM_Track,
                                    ref, std::string(variant))
           ->Unit(benchmark::kMillisecond);

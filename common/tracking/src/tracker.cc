@@ -2,6 +2,7 @@
 
 #include "dart/core/error.h"
 #include "dart/tracking/playback_tracker.h"
+#include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/wbc_tracker.h"
 
 namespace dart::tracking {
@@ -25,6 +26,12 @@ const std::vector<Entry>& Registry() {
       {"playback", "PD to the reference joints with the joint table's gains (baseline)",
        [](const Config& c) -> std::unique_ptr<Tracker> {
          return std::make_unique<PlaybackTracker>(PlaybackOptions::FromConfig(c));
+       }},
+      {"policy",
+       "the learned tracking policy (BeyondMimic's observation, an MLP actor) from its "
+       "checkpoint (key checkpoint)",
+       [](const Config& c) -> std::unique_ptr<Tracker> {
+         return std::make_unique<PolicyTracker>(PolicyTrackerOptions::FromConfig(c));
        }},
   };
   return entries;

@@ -5,7 +5,9 @@
 #include "dart/core/error.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
+#include "dart/policy/mlp_policy.h"
 #include "dart/robot/robot_model.h"
+#include "dart/test_support/temp_dir.h"
 #include "dart/tracking/rollout.h"
 #include "test_clips.h"
 
@@ -17,13 +19,20 @@ using testing::StandingClip;
 
 // Every registered tracker runs on a short real clip and returns well-formed commands and a
 // well-formed rollout (style.md: one test that runs them all).
+// (The policy tracker needs a checkpoint: a fresh, untrained one.)
 TEST(TrackerRegistry, EveryTrackerRunsOnAShortClip) {
   const motion::Clip demo = DemoClip();
   ASSERT_FALSE(TrackerNames().empty());
+  const std::filesystem::path policy = test_support::MakeTempDir("tracker_registry") / "p.npz";
+  policy::MlpPolicy::Init(policy::ObservationSet::kBeyondMimic, {64, 32}, sim::Scene().joints(), 1)
+      .Save(policy);
   for (const std::string& name : TrackerNames()) {
     SCOPED_TRACE(name);
     sim::Scene scene;
-    std::unique_ptr<Tracker> tracker = MakeTracker(name);
+    std::unique_ptr<Tracker> tracker =
+        name == "policy"
+            ? MakeTracker(name, Config::Parse("checkpoint: " + policy.string(), "test"))
+            : MakeTracker(name);
     EXPECT_EQ(tracker->name(), name);
     RolloutOptions options;
     options.max_frames = 25;
