@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_checks.h"
+#include "clip_files.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
@@ -33,23 +34,6 @@ namespace dart::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Every .npz / .csv clip in `path` (sorted), or the file itself.
-std::vector<fs::path> ClipFiles(const fs::path& path) {
-  if (!fs::exists(path)) Fail("--clips {}: no such file or folder", path.string());
-  std::vector<fs::path> files;
-  if (fs::is_directory(path)) {
-    for (const auto& e : fs::directory_iterator(path)) {
-      const std::string ext = e.path().extension().string();
-      if (e.is_regular_file() && (ext == ".npz" || ext == ".csv")) files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
-  } else {
-    files.push_back(path);
-  }
-  if (files.empty()) Fail("--clips {}: no .npz or .csv clips in it", path.string());
-  return files;
-}
 
 std::string Vec(const Eigen::VectorXd& v) {
   std::string s;

@@ -27,5 +27,6 @@ void AddGeneratorCommands(CLI::App& app);   // dart generator train, dart genera
 void AddArchiveCommands(CLI::App& app);     // dart archive show|export|add
 void AddReportCommand(CLI::App& app);       // dart report
 void AddDeployCommands(CLI::App& app);      // dart deploy, dart sim-bridge
+void AddTrackerCommands(CLI::App& app);     // dart tracker train
 
 }  // namespace dart::cli

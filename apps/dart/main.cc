@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   dart::cli::AddMotionCommands(app);
   dart::cli::AddRobotCommands(app);
   dart::cli::AddDeployCommands(app);
+  dart::cli::AddTrackerCommands(app);
 
   dart::cli::RequireFiniteNumbers(app);
   return dart::cli::RunCommandLine(app, argc, argv);

@@ -29,6 +29,19 @@ void StoreBox(const tasks::BoxSpec& box, motion::Clip& clip) {
   motion::WriteObjectProperties(box.size, box.mass, box.friction, clip);
 }
 
+sim::SceneOptions TaskSceneOptions(const tasks::Task& task, const motion::Clip& reference,
+                                   const BoxOverrides& overrides) {
+  sim::SceneOptions scene_options;
+  scene_options.with_box = task.has_box();
+  if (task.has_box()) {
+    const tasks::BoxSpec box = ResolveBox(task, reference, overrides);
+    scene_options.box_size = box.size;
+    scene_options.box_mass = box.mass;
+    scene_options.box_friction = box.friction;
+  }
+  return scene_options;
+}
+
 EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,
                              const motion::Clip& reference, const fitness::FitnessFunction& fit,
                              const EvalOptions& options) {
@@ -40,16 +53,8 @@ EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,
   report.task = task.name();
   report.tracker = tracker.name();
 
-  sim::SceneOptions scene_options;
-  scene_options.with_box = task.has_box();
-  if (task.has_box()) {
-    const tasks::BoxSpec box = ResolveBox(task, reference, options.box);
-    scene_options.box_size = box.size;
-    scene_options.box_mass = box.mass;
-    scene_options.box_friction = box.friction;
-    report.box = box;
-  }
-  sim::Scene scene(scene_options);
+  if (task.has_box()) report.box = ResolveBox(task, reference, options.box);
+  sim::Scene scene(TaskSceneOptions(task, reference, options.box));
 
   const int start = options.rollout.start_frame;
   int last = reference.frames() - 1;

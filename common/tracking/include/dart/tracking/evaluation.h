@@ -21,6 +21,9 @@ using BoxOverrides = motion::ObjectProperties;
 
 tasks::BoxSpec ResolveBox(const tasks::Task& task, const motion::Clip& reference,
                           const BoxOverrides& overrides);
+// The scene of a rollout of `reference` for `task`: its box (ResolveBox) when the task has one.
+sim::SceneOptions TaskSceneOptions(const tasks::Task& task, const motion::Clip& reference,
+                                   const BoxOverrides& overrides = {});
 // Writes the box into clip metadata (object_size, object_mass, object_friction).
 void StoreBox(const tasks::BoxSpec& box, motion::Clip& clip);
 
