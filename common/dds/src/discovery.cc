@@ -18,11 +18,7 @@
 namespace dart::dds {
 namespace {
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
+using detail::Trim;
 
 DiscoveryServerAddress ParseEntry(std::string_view entry, int id, std::string_view origin) {
   DiscoveryServerAddress address;
@@ -62,6 +58,12 @@ std::optional<DiscoveryServers>& FlagValue() {
 }  // namespace
 
 namespace detail {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
 
 bool ValidHostName(std::string_view host) {
   if (host.empty() || host.size() > 253) return false;

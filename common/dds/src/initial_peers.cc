@@ -15,11 +15,7 @@
 namespace dart::dds {
 namespace {
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
+using detail::Trim;
 
 std::mutex& FlagMutex() {
   static std::mutex mutex;

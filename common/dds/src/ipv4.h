@@ -1,5 +1,5 @@
-// The IPv4 address of a host name or address (discovery.cc), shared by the Discovery Server and
-// the initial peers settings. Private to dart::dds.
+// Host names and addresses in the lists of the Discovery Server and initial peers settings
+// (defined in discovery.cc). Private to dart::dds.
 #pragma once
 
 #include <string>
@@ -13,5 +13,8 @@ std::string ResolveIPv4(const std::string& host, std::string_view what);
 
 // Letters, digits, '-', '.', '_', at most 253 characters.
 bool ValidHostName(std::string_view host);
+
+// `s` without leading and trailing white space.
+std::string_view Trim(std::string_view s);
 
 }  // namespace dart::dds::detail
