@@ -6,6 +6,7 @@
 // [--tracker-config Y] [-o DIR] [--json]: seeds made for a grid of goals across the seed range
 // and each tracked in MuJoCo (KF -> DF): how robust a seed configuration is, beyond its defaults.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -30,6 +31,7 @@
 #include "dart/seeds/seed_check.h"
 #include "dart/seeds/seed_maker.h"
 #include "dart/seeds/seed_panel.h"
+#include "dart/seeds/seed_scripts.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
@@ -205,6 +207,18 @@ void RunPanel(const PanelArgs& a) {
       summary["duration_mean_s"].get<double>());
 }
 
+// The tasks with seed scripts, from the registry (push | kick | handoff | pick_place).
+std::string SeedTasksHelp() { return fmt::format("{}", fmt::join(seeds::SeedTaskNames(), " | ")); }
+
+// The tasks whose goals are a distance and an angle (push, kick, pick_place).
+std::string PolarTasks() {
+  std::vector<std::string> names;
+  for (const seeds::SeedScript& s : seeds::SeedScriptRegistry()) {
+    if (s.goal_form == seeds::GoalForm::kPolar) names.push_back(s.task);
+  }
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
 }  // namespace
 
 void AddSeedsCommands(CLI::App& app) {
@@ -215,7 +229,7 @@ void AddSeedsCommands(CLI::App& app) {
 
   auto make = std::make_shared<MakeArgs>();
   auto* m = seeds->add_subcommand("make", "Author the seed clips of a task (IK + filter)");
-  m->add_option("--task", make->task, "push | kick | handoff | pick_place")->required();
+  m->add_option("--task", make->task, SeedTasksHelp())->required();
   m->add_option("--goal", make->goals,
                 "A goal in the task's axes, comma-separated (repeat; default: the default goals)");
   m->add_option("--config", make->config, "Seed options (default configs/seeds/default.yaml)");
@@ -233,14 +247,14 @@ void AddSeedsCommands(CLI::App& app) {
   auto panel = std::make_shared<PanelArgs>();
   auto* p = seeds->add_subcommand(
       "panel", "Make seeds for a grid of goals over the seed range and track each (KF -> DF)");
-  p->add_option("--task", panel->task, "push | kick | handoff | pick_place")->required();
+  p->add_option("--task", panel->task, SeedTasksHelp())->required();
   p->add_option("--distances", panel->distances,
                 "Goal distances from the seed origin, m (hand-off: presenting distances; "
                 "default: 6 across the seed range, 3 for the hand-off)")
       ->delimiter(',')
       ->check(Between(0, 20, "m"));
   p->add_option("--angles", panel->angles,
-                "Goal angles, deg (push, kick, pick_place; default -25,0,25)")
+                fmt::format("Goal angles, deg ({}; default -25,0,25)", PolarTasks()))
       ->delimiter(',')
       ->check(Between(-180, 180, "deg"));
   p->add_option("--heights", panel->heights,

@@ -81,6 +81,16 @@ struct RunSpec {
   double discovery_s = 2.0;
 };
 
+// The tasks an imported seed may name: none (a clip without a task) first, then the task
+// registry's (push, kick, handoff, pick_place).
+std::vector<std::string> ImportTaskNames() {
+  std::vector<std::string> names = {"none"};
+  for (const std::string& n : tasks::TaskNames()) {
+    if (n != "none") names.push_back(n);
+  }
+  return names;
+}
+
 // A path under shared/ unless absolute.
 fs::path SharedPath(const std::string& file) {
   const fs::path p(file);
@@ -102,7 +112,7 @@ RunSpec ReadSpec(const Config& cfg) {
     SeedSpec seed;
     seed.name = s.GetString("name");
     seed.file = s.GetString("file");
-    seed.task = s.GetEnum("task", {"none", "push", "kick", "handoff", "pick_place"});
+    seed.task = s.GetEnum("task", ImportTaskNames());
     seed.import.fps_out = s.GetDouble("fps", 50.0, Range::Between(1, 1000));
     if (s.Has("fps_in")) seed.import.fps_in = s.GetDouble("fps_in", Range::Between(1, 1000));
     if (s.Has("start_s")) seed.import.start_s = s.GetDouble("start_s", Range::AtLeast(0));
