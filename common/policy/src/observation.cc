@@ -78,7 +78,7 @@ int ObservationSize(ObservationSet set) {
 }
 
 void Rotation6D(const Eigen::Matrix3d& r, double* out6) {
-  for (int row = 0; row < 3; ++row) {
+  for (Eigen::Index row = 0; row < 3; ++row) {
     out6[2 * row] = r(row, 0);
     out6[2 * row + 1] = r(row, 1);
   }
