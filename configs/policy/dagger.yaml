@@ -5,6 +5,7 @@ rounds: 10                    # DAgger rounds (--rounds)
 episodes: 16                  # episodes per round: a clip and a start frame drawn uniformly
 max_episode_frames: 250       # 5 s at 50 fps
 beta_decay: 0.5               # the teacher executes with probability beta_decay^round
+mixing: step                  # step: each control step drawn; episode: each whole episode
 epochs: 20                    # passes over the aggregated dataset per round
 batch: 256
 lr: 0.001                     # Adam

@@ -48,8 +48,13 @@ class DaggerTracker : public tracking::Tracker {
     std::array<float, kJoints> label{};
     TeacherLabel(teacher, q, dq, student_.policy(), clip_, label);
     const std::vector<float>& o = student_.last_observation();
-    obs_.insert(obs_.end(), o.begin(), o.end());
-    labels_.insert(labels_.end(), label.begin(), label.end());
+    // A state that blew up (the step before a simulation error) teaches nothing: not recorded.
+    const auto finite = [](float v) { return std::isfinite(v); };
+    if (std::all_of(o.begin(), o.end(), finite) &&
+        std::all_of(label.begin(), label.end(), finite)) {
+      obs_.insert(obs_.end(), o.begin(), o.end());
+      labels_.insert(labels_.end(), label.begin(), label.end());
+    }
     return std::uniform_real_distribution<double>(0, 1)(rng_) < beta_ ? teacher : student;
   }
 
@@ -136,9 +141,15 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
       ro.start_frame = std::uniform_int_distribution<int>(0, last_start)(rng);
       ro.max_frames = options.max_episode_frames;
       EpisodeResult& r = results[static_cast<size_t>(i)];
+      // Per episode: the whole episode is the teacher's (beta 1) or the student's (beta 0).
+      const double step_beta =
+          options.mixing == "episode"
+              ? (std::uniform_real_distribution<double>(0, 1)(rng) < beta ? 1.0 : 0.0)
+              : beta;
       try {
         sim::Scene scene(c.scene);
-        DaggerTracker dagger(*teacher, student, beta, rng(), options.action_clip, r.obs, r.labels);
+        DaggerTracker dagger(*teacher, student, step_beta, rng(), options.action_clip, r.obs,
+                             r.labels);
         const tracking::RolloutResult out = tracking::RunRollout(scene, dagger, c.clip, ro);
         r.completed = out.completed;
         r.tracked_s = out.tracked_duration;
@@ -166,6 +177,7 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   o.max_episode_frames = static_cast<int>(
       s.GetInt("max_episode_frames", o.max_episode_frames, Range::Between(2, 100000)));
   o.beta_decay = s.GetDouble("beta_decay", o.beta_decay, Range::Between(0, 1));
+  o.mixing = s.GetEnum("mixing", {"step", "episode"}, o.mixing);
   o.epochs = static_cast<int>(s.GetInt("epochs", o.epochs, Range::Between(1, 100000)));
   o.batch = static_cast<int>(s.GetInt("batch", o.batch, Range::Between(1, 1 << 20)));
   o.lr = s.GetDouble("lr", o.lr, Range::Between(1e-7, 1));
