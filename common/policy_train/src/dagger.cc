@@ -48,10 +48,11 @@ class DaggerTracker : public tracking::Tracker {
     std::array<float, kJoints> label{};
     TeacherLabel(teacher, q, dq, student_.policy(), clip_, label);
     const std::vector<float>& o = student_.last_observation();
-    // A state that blew up (the step before a simulation error) teaches nothing: not recorded.
-    const auto finite = [](float v) { return std::isfinite(v); };
-    if (std::all_of(o.begin(), o.end(), finite) &&
-        std::all_of(label.begin(), label.end(), finite)) {
+    // A state that blew up (the steps before a simulation error: velocities of 1e35 were seen,
+    // which wreck the normaliser) teaches nothing: not recorded. |value| < 1e4 holds for every
+    // observation of a robot within the scene's limits (max_qvel 1e3).
+    const auto sane = [](float v) { return std::isfinite(v) && std::abs(v) < 1e4f; };
+    if (std::all_of(o.begin(), o.end(), sane) && std::all_of(label.begin(), label.end(), sane)) {
       obs_.insert(obs_.end(), o.begin(), o.end());
       labels_.insert(labels_.end(), label.begin(), label.end());
     }
