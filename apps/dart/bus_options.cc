@@ -9,6 +9,24 @@
 #include "dart/dds/statistics.h"
 
 namespace dart::cli {
+namespace {
+
+// A validator that parses the value as T::Parse does and reports its error.
+template <typename T>
+CLI::Validator Parses(const std::string& flag, const std::string& what) {
+  return CLI::Validator(
+      [flag](std::string& value) -> std::string {
+        try {
+          T::Parse(value, flag);
+        } catch (const dart::Error& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "", what);
+}
+
+}  // namespace
 
 void AddDiscoveryServerOption(CLI::App* cmd) {
   cmd->add_option("--discovery-server")
@@ -16,16 +34,7 @@ void AddDiscoveryServerOption(CLI::App* cmd) {
           "Discovery Servers: ADDRESS[:PORT] entries separated by ';', the position is the "
           "server id (as $ROS_DISCOVERY_SERVER, which it overrides; port 11811 by default)")
       ->type_name("LIST")
-      ->check(CLI::Validator(
-          [](std::string& value) -> std::string {
-            try {
-              dds::DiscoveryServers::Parse(value, "--discovery-server");
-            } catch (const dart::Error& e) {
-              return e.what();
-            }
-            return "";
-          },
-          "", "discovery server list"))
+      ->check(Parses<dds::DiscoveryServers>("--discovery-server", "discovery server list"))
       ->each([](const std::string& value) {
         dds::SetDiscoveryServersFlag(dds::DiscoveryServers::Parse(value, "--discovery-server"));
       });
@@ -35,16 +44,7 @@ void AddDiscoveryServerOption(CLI::App* cmd) {
           "no Discovery Server): IPv4 addresses or host names separated by ';' (as "
           "$DART_INITIAL_PEERS, which it overrides)")
       ->type_name("LIST")
-      ->check(CLI::Validator(
-          [](std::string& value) -> std::string {
-            try {
-              dds::InitialPeers::Parse(value, "--initial-peers");
-            } catch (const dart::Error& e) {
-              return e.what();
-            }
-            return "";
-          },
-          "", "initial peer list"))
+      ->check(Parses<dds::InitialPeers>("--initial-peers", "initial peer list"))
       ->each([](const std::string& value) {
         dds::SetInitialPeersFlag(dds::InitialPeers::Parse(value, "--initial-peers"));
       });

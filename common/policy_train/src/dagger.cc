@@ -144,7 +144,7 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
       EpisodeResult& r = results[static_cast<size_t>(i)];
       // Per episode: the whole episode is the teacher's (beta 1) or the student's (beta 0).
       const double step_beta =
-          options.mixing == "episode"
+          options.mixing == DaggerOptions::Mixing::kEpisode
               ? (std::uniform_real_distribution<double>(0, 1)(rng) < beta ? 1.0 : 0.0)
               : beta;
       try {
@@ -178,7 +178,9 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   o.max_episode_frames = static_cast<int>(
       s.GetInt("max_episode_frames", o.max_episode_frames, Range::Between(2, 100000)));
   o.beta_decay = s.GetDouble("beta_decay", o.beta_decay, Range::Between(0, 1));
-  o.mixing = s.GetEnum("mixing", {"step", "episode"}, o.mixing);
+  o.mixing = s.GetEnum("mixing", {"step", "episode"}, "step") == "episode"
+                 ? DaggerOptions::Mixing::kEpisode
+                 : DaggerOptions::Mixing::kStep;
   o.epochs = static_cast<int>(s.GetInt("epochs", o.epochs, Range::Between(1, 100000)));
   o.batch = static_cast<int>(s.GetInt("batch", o.batch, Range::Between(1, 1 << 20)));
   o.lr = s.GetDouble("lr", o.lr, Range::Between(1e-7, 1));

@@ -29,17 +29,21 @@ void StoreBox(const tasks::BoxSpec& box, motion::Clip& clip) {
   motion::WriteObjectProperties(box.size, box.mass, box.friction, clip);
 }
 
-sim::SceneOptions TaskSceneOptions(const tasks::Task& task, const motion::Clip& reference,
-                                   const BoxOverrides& overrides) {
+sim::SceneOptions BoxSceneOptions(const std::optional<tasks::BoxSpec>& box) {
   sim::SceneOptions scene_options;
-  scene_options.with_box = task.has_box();
-  if (task.has_box()) {
-    const tasks::BoxSpec box = ResolveBox(task, reference, overrides);
-    scene_options.box_size = box.size;
-    scene_options.box_mass = box.mass;
-    scene_options.box_friction = box.friction;
+  scene_options.with_box = box.has_value();
+  if (box) {
+    scene_options.box_size = box->size;
+    scene_options.box_mass = box->mass;
+    scene_options.box_friction = box->friction;
   }
   return scene_options;
+}
+
+sim::SceneOptions TaskSceneOptions(const tasks::Task& task, const motion::Clip& reference,
+                                   const BoxOverrides& overrides) {
+  return BoxSceneOptions(task.has_box() ? std::optional(ResolveBox(task, reference, overrides))
+                                        : std::nullopt);
 }
 
 EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,
@@ -54,7 +58,7 @@ EvalReport EvaluateReference(const tasks::Task& task, Tracker& tracker,
   report.tracker = tracker.name();
 
   if (task.has_box()) report.box = ResolveBox(task, reference, options.box);
-  sim::Scene scene(TaskSceneOptions(task, reference, options.box));
+  sim::Scene scene(BoxSceneOptions(report.box));
 
   const int start = options.rollout.start_frame;
   int last = reference.frames() - 1;

@@ -23,6 +23,7 @@
 #include "dart/dds/pubsub.h"
 #include "dart/dds/security.h"
 #include "dart/dds/topics.h"
+#include "dart/test_support/outsider.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/test_support/test_domain.h"
 #include "evalPubSubTypes.h"
@@ -48,39 +49,14 @@ TEST(LaunchSecure, TheLoopRunsUnderSecurityAndAnOutsiderGetsNothingIn) {
       DART_SOURCE_DIR, (dir / "runs").string(), domain, (dir / "pki").string());
 
   // The outsider: the same profile and domain, no credentials.
-  auto outsider = dart::dds::Participant::Create(
-      {.domain_id = domain, .profile = "loopback", .name = "outsider"});
-  std::atomic<int> heard{0};
-  dart::dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks jcb;
-  jcb.on_sample = [&](const dart::msg::EvalJob&, const dart::dds::fdds::SampleInfo&) { ++heard; };
-  dart::dds::Subscriber<dart::msg::EvalJobPubSubType> jobs(outsider, dart::dds::topics::kEvalJobs,
-                                                           dart::dds::TopicClass::kWork, jcb);
-  dart::dds::Subscriber<dart::msg::ServiceStatusPubSubType>::Callbacks scb;
-  scb.on_sample = [&](const dart::msg::ServiceStatus&, const dart::dds::fdds::SampleInfo&) {
-    ++heard;
-  };
-  dart::dds::Subscriber<dart::msg::ServiceStatusPubSubType> status(
-      outsider, dart::dds::topics::kStatus, dart::dds::TopicClass::kStatus, scb);
-  dart::dds::Publisher<dart::msg::EvalResultPubSubType> forged(
-      outsider, dart::dds::topics::kEvalResults, dart::dds::TopicClass::kWork);
+  dart::test_support::Outsider outsider(domain, "loopback");
 
   dart::ChildProcess launch(
       {DART_BIN, "launch", (dir / "hosts.yaml").string(), "--logs", (dir / "logs").string()},
       dir / "launch.log");
   const auto end = std::chrono::steady_clock::now() + seconds(240);
-  int written = 0;
   while (launch.Running() && std::chrono::steady_clock::now() < end) {
-    for (int c = 0; c < 4; ++c) {
-      dart::msg::EvalResult r;
-      r.job_id(fmt::format("ci/g0/i{}/e1/c{:04d}", written % 2, c));
-      r.worker_id("outsider");
-      r.run_name("ci");
-      r.task("kick");
-      r.fitness(1.0);
-      r.evaluated(true);
-      forged.Write(r);
-    }
-    ++written;
+    outsider.WriteForgedBatch(outsider.batches() % 2);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ASSERT_FALSE(launch.Running()) << "the loop did not finish within 240 s\n" << launch.Log();
@@ -95,16 +71,16 @@ TEST(LaunchSecure, TheLoopRunsUnderSecurityAndAnOutsiderGetsNothingIn) {
     from_evaluators += result.worker.rfind("ci/evaluator-", 0) == 0;
   }
   std::printf("%zu results (%d from the evaluators), %d forged batches written, %d heard\n",
-              per_job.size(), from_evaluators, written, heard.load());
+              per_job.size(), from_evaluators, outsider.batches(), outsider.heard());
   for (const auto& [id, n] : per_job) EXPECT_EQ(n, 1) << id;
   // The kick seeds (4) and 2 iterations x 4 candidates, every one tracked by an evaluator.
   EXPECT_EQ(per_job.size(), 12u);
   EXPECT_EQ(from_evaluators, 12);
   EXPECT_EQ(outsiders, 0);
-  EXPECT_GT(written, 10);
-  EXPECT_EQ(heard.load(), 0);
-  EXPECT_EQ(jobs.matched(), 0);
-  EXPECT_EQ(forged.matched(), 0);
+  EXPECT_GT(outsider.batches(), 10);
+  EXPECT_EQ(outsider.heard(), 0);
+  EXPECT_EQ(outsider.jobs_matched(), 0);
+  EXPECT_EQ(outsider.forged_matched(), 0);
 }
 
 TEST(LaunchSecure, TheSecureProfileRefusesAProcessWithoutAnIdentity) {

@@ -7,15 +7,11 @@
 // result. Meanwhile an outsider in the root namespace, on the same domain, reaching every host
 // through the same initial peers but without credentials, hears none of the loop's samples and
 // gets none of its forged results into the archive.
-#include <atomic>
 
 #include "dart/dds/initial_peers.h"
-#include "dart/dds/pubsub.h"
 #include "dart/dds/security.h"
-#include "dart/dds/topics.h"
-#include "evalPubSubTypes.h"
+#include "dart/test_support/outsider.h"
 #include "multihost_fixture.h"
-#include "statusPubSubTypes.h"
 
 namespace dart::multihost_test {
 namespace {
@@ -59,35 +55,12 @@ class SecureMultiHost : public MultiHost {
 TEST_F(SecureMultiHost, TheLoopCrossesHostsUnderSecurityAndAnOutsiderGetsNothingIn) {
   // The outsider: the clear `udp` profile, the same domain and peers, no credentials.
   dds::SetInitialPeersFlag(dds::InitialPeers::Parse(peers_, "test"));
-  auto outsider =
-      dds::Participant::Create({.domain_id = domain_, .profile = "udp", .name = "outsider"});
-  std::atomic<int> heard{0};
-  dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks jcb;
-  jcb.on_sample = [&](const dart::msg::EvalJob&, const dds::fdds::SampleInfo&) { ++heard; };
-  dds::Subscriber<dart::msg::EvalJobPubSubType> jobs(outsider, dds::topics::kEvalJobs,
-                                                     dds::TopicClass::kWork, jcb);
-  dds::Subscriber<dart::msg::ServiceStatusPubSubType>::Callbacks scb;
-  scb.on_sample = [&](const dart::msg::ServiceStatus&, const dds::fdds::SampleInfo&) { ++heard; };
-  dds::Subscriber<dart::msg::ServiceStatusPubSubType> status(outsider, dds::topics::kStatus,
-                                                             dds::TopicClass::kStatus, scb);
-  dds::Publisher<dart::msg::EvalResultPubSubType> forged(outsider, dds::topics::kEvalResults,
-                                                         dds::TopicClass::kWork);
+  test_support::Outsider outsider(domain_, "udp");
 
   const auto start = Clock::now();
   ChildProcess& main = Launch("main", {"head", "eval-a", "eval-b"});
-  int written = 0;
   while (main.Running() && Since(start) < 800) {
-    for (int c = 0; c < 4; ++c) {
-      dart::msg::EvalResult r;
-      r.job_id(fmt::format("ci/g0/i0/e1/c{:04d}", c));
-      r.worker_id("outsider");
-      r.run_name("ci");
-      r.task("kick");
-      r.fitness(1.0);
-      r.evaluated(true);
-      forged.Write(r);
-    }
-    ++written;
+    outsider.WriteForgedBatch(0);
     std::this_thread::sleep_for(milliseconds(250));
   }
   EXPECT_EQ(main.Wait(seconds(30)), 0) << Logs();
@@ -102,15 +75,15 @@ TEST_F(SecureMultiHost, TheLoopCrossesHostsUnderSecurityAndAnOutsiderGetsNothing
   std::printf(
       "run %.1f s, %d forged batches written, %d samples heard by the outsider; "
       "results per worker:",
-      wall, written, heard.load());
+      wall, outsider.batches(), outsider.heard());
   for (const auto& [worker, n] : per_worker) std::printf(" %s %d", worker.c_str(), n);
   std::printf("\n");
   // Both evaluator hosts took jobs; nothing of the outsider's reached the archive or it.
   EXPECT_GE(per_worker["ci/evaluator-0"], 1) << Logs();
   EXPECT_GE(per_worker["ci/evaluator-1"], 1) << Logs();
   EXPECT_EQ(per_worker.count("outsider"), 0u);
-  EXPECT_GT(written, 10);
-  EXPECT_EQ(heard.load(), 0);
+  EXPECT_GT(outsider.batches(), 10);
+  EXPECT_EQ(outsider.heard(), 0);
   // Every process joined secured, over the initial peers (the launcher said so).
   EXPECT_NE(main.Log().find("initial peers " + peers_), std::string::npos) << main.Log();
   const std::string log = Logs();

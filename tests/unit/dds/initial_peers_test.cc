@@ -17,6 +17,7 @@
 #include "dart/dds/participant.h"
 #include "dart/dds/pubsub.h"
 #include "dart/dds/topics.h"
+#include "dart/test_support/expect_error.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/test_support/test_domain.h"
 #include "evalPubSubTypes.h"
@@ -28,13 +29,8 @@ using std::chrono::milliseconds;
 using Pub = Publisher<dart::msg::EvalResultPubSubType>;
 using Sub = Subscriber<dart::msg::EvalResultPubSubType>;
 
-std::string ParseError(const std::string& text) {
-  try {
-    InitialPeers::Parse(text, "--initial-peers");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+void ExpectParseError(const std::string& text, const std::string& fragment) {
+  test_support::ExpectError([&] { InitialPeers::Parse(text, "--initial-peers"); }, {fragment});
 }
 
 // Clears the process setting around each test (the flag is process-wide and exported).
@@ -50,11 +46,11 @@ TEST_F(InitialPeersTest, ParsesAListOfHosts) {
   EXPECT_EQ(p.ToString(), "10.0.0.1;head;10.0.0.3");
   EXPECT_EQ(InitialPeers::Parse(p.ToString(), "x"), p);
 
-  EXPECT_NE(ParseError("").find("--initial-peers: '' names no host"), std::string::npos);
-  EXPECT_NE(ParseError("10.0.0.1:7410").find("without a port"), std::string::npos);
-  EXPECT_NE(ParseError("[::1]").find("IPv6"), std::string::npos);
-  EXPECT_NE(ParseError("a b").find("'a b' is not an IPv4 address or host name"), std::string::npos);
-  EXPECT_NE(ParseError("h;h").find("'h' is listed twice"), std::string::npos);
+  ExpectParseError("", "--initial-peers: '' names no host");
+  ExpectParseError("10.0.0.1:7410", "without a port");
+  ExpectParseError("[::1]", "IPv6");
+  ExpectParseError("a b", "'a b' is not an IPv4 address or host name");
+  ExpectParseError("h;h", "'h' is listed twice");
 }
 
 TEST_F(InitialPeersTest, TheFlagIsExportedAndWinsOverTheVariable) {
@@ -132,22 +128,17 @@ TEST_F(InitialPeersTest, ParticipantsMeetOnlyThroughThem) {
 TEST_F(InitialPeersTest, RefusedWhereTheyCannotWork) {
   SetInitialPeersFlag(InitialPeers::Parse("127.0.0.1", "test"));
   // Fast DDS's builtin transports (profile "default") reach 4 participant ids per peer only.
-  try {
-    Participant::Create({.domain_id = testing::TestDomain(), .profile = "default"});
-    ADD_FAILURE() << "the default profile took initial peers";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("has no UDPv4 transport of its own"), std::string::npos)
-        << e.what();
-  }
+  test_support::ExpectError(
+      [] { Participant::Create({.domain_id = testing::TestDomain(), .profile = "default"}); },
+      {"has no UDPv4 transport of its own"});
   // A Discovery Server client ignores initial peers: both is an error, not one of them.
-  try {
-    Participant::Create({.domain_id = testing::TestDomain(),
-                         .profile = "udp",
-                         .discovery_servers = DiscoveryServers::Parse("127.0.0.1:1", "test")});
-    ADD_FAILURE() << "initial peers and Discovery Servers together";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("both initial peers"), std::string::npos) << e.what();
-  }
+  test_support::ExpectError(
+      [] {
+        Participant::Create({.domain_id = testing::TestDomain(),
+                             .profile = "udp",
+                             .discovery_servers = DiscoveryServers::Parse("127.0.0.1:1", "test")});
+      },
+      {"both initial peers"});
 }
 
 }  // namespace

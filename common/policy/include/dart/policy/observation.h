@@ -60,8 +60,9 @@ class ReferenceTrack {
   int frames() const { return static_cast<int>(q_.rows()); }
   // Frame t clamped to [0, frames - 1].
   int Clamp(int t) const;
-  Eigen::VectorXd q(int t) const { return q_.row(Clamp(t)).transpose(); }
-  Eigen::VectorXd dq(int t) const { return dq_.row(Clamp(t)).transpose(); }
+  // Rows of the clip (no copy: BuildObservation reads them every control step).
+  motion::RowMatrix::ConstRowXpr q(int t) const { return q_.row(Clamp(t)); }
+  motion::RowMatrix::ConstRowXpr dq(int t) const { return dq_.row(Clamp(t)); }
   Eigen::Vector3d anchor_pos(int t) const { return anchor_pos_.row(Clamp(t)).transpose(); }
   Eigen::Quaterniond anchor_quat(int t) const;
 

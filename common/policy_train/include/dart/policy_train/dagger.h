@@ -30,9 +30,10 @@ struct DaggerOptions {
   int episodes = 16;             // per round
   int max_episode_frames = 250;  // 5 s at 50 fps
   double beta_decay = 0.5;       // beta = beta_decay^round: round 0 is the teacher's alone
-  // Who executes: "step" (each control step the teacher with probability beta) or "episode"
-  // (a whole episode the teacher's with probability beta, else the student's).
-  std::string mixing = "step";
+  // Who executes: kStep (each control step the teacher with probability beta) or kEpisode (a
+  // whole episode the teacher's with probability beta, else the student's); key `mixing`.
+  enum class Mixing { kStep, kEpisode };
+  Mixing mixing = Mixing::kStep;
   int epochs = 20;  // passes over the dataset per round
   int batch = 256;
   double lr = 1e-3;

@@ -21,7 +21,9 @@ using BoxOverrides = motion::ObjectProperties;
 
 tasks::BoxSpec ResolveBox(const tasks::Task& task, const motion::Clip& reference,
                           const BoxOverrides& overrides);
-// The scene of a rollout of `reference` for `task`: its box (ResolveBox) when the task has one.
+// The scene of a rollout with `box` (none: no box), and of a rollout of `reference` for `task`
+// (its box by ResolveBox when the task has one).
+sim::SceneOptions BoxSceneOptions(const std::optional<tasks::BoxSpec>& box);
 sim::SceneOptions TaskSceneOptions(const tasks::Task& task, const motion::Clip& reference,
                                    const BoxOverrides& overrides = {});
 // Writes the box into clip metadata (object_size, object_mass, object_friction).
