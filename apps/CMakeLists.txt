@@ -16,7 +16,7 @@ target_include_directories(dart PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dart PRIVATE dart_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Every library and service library the CLI fronts.
 foreach(lib core robot motion sim tracking dds tasks fitness render feasibility filter seeds generator
-            generator_eval curriculum archive report deploy policy policy_train)
+            generator_eval curriculum archive report deploy policy policy_train policy_export)
   if(TARGET dart_${lib})
     target_link_libraries(dart PRIVATE dart::${lib})
   endif()

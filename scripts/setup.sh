@@ -12,6 +12,8 @@ PACKAGES=(
   libmujoco-dev libqhull-dev liburdfdom-dev liburdfdom-headers-dev libopencv-dev libeigen3-dev
   # learning: libtorch on OpenBLAS (the reference BLAS is ~13x slower)
   libtorch-dev libopenblas0-pthread libopenblas-dev
+  # the policy's ONNX export (protobuf types, checker) and its check in numpy (tests/unit/policy_export)
+  libonnx-dev libprotobuf-dev python3-onnx
   # everything else
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev sqlite3 libzip-dev zlib1g-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev

@@ -24,4 +24,10 @@ std::vector<std::filesystem::path> ClipFiles(const std::filesystem::path& path) 
   return files;
 }
 
+std::string ClipTask(const std::string& flag, const motion::Clip& clip) {
+  if (flag != "auto") return flag;
+  const auto it = clip.metadata.find("task");
+  return it == clip.metadata.end() || it->second.empty() ? "none" : it->second;
+}
+
 }  // namespace dart::cli

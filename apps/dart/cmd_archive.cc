@@ -62,7 +62,7 @@ void RunAdd(const AddArgs& a) {
   const tasks::BinGrid grid = settings.Grid();
 
   std::unique_ptr<tracking::Tracker> tracker;
-  if (a.evaluate) tracker = TrackerFromFlags(a.tracker, a.tracker_config);
+  if (a.evaluate) tracker = TrackerFromFlags(a.tracker, a.tracker_config, *task);
   nlohmann::json rows = nlohmann::json::array();
   int added = 0;
   for (const std::string& path : a.clips) {

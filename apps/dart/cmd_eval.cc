@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "cli_checks.h"
+#include "clip_files.h"
 #include "commands.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
@@ -82,7 +83,9 @@ void AddEvalCommand(CLI::App& app) {
       "eval", "Track a reference in MuJoCo with a tracker and score it (fitness terms, goal)");
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("clip", a->clip, "Reference clip (.npz at 50 fps; see dart import)")->required();
-  cmd->add_option("--task", a->task, "Task: push, kick, handoff, pick_place or none")
+  cmd->add_option("--task", a->task,
+                  "Task: push, kick, handoff, pick_place, none, or auto (the clip's metadata "
+                  "'task'; none when it has none)")
       ->capture_default_str();
   std::string names;
   for (const std::string& n : tracking::TrackerNames()) names += (names.empty() ? "" : ", ") + n;
@@ -108,8 +111,9 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
   cmd->callback([a] {
     const motion::Clip reference = motion::ReadClip(a->clip);
-    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
-    std::unique_ptr<tracking::Tracker> tracker = TrackerFromFlags(a->tracker, a->tracker_config);
+    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(ClipTask(a->task, reference));
+    std::unique_ptr<tracking::Tracker> tracker =
+        TrackerFromFlags(a->tracker, a->tracker_config, *task);
     const fitness::FitnessFunction fit = FitnessFromFlag(a->fitness_config);
     tracking::EvalOptions options;
     options.rollout.start_frame = a->start_frame;

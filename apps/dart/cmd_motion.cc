@@ -18,6 +18,7 @@
 #include "dart/motion/clip_stats.h"
 #include "dart/motion/forward_kinematics.h"
 #include "dart/motion/resample.h"
+#include "dart/tasks/task_registry.h"
 
 namespace dart::cli {
 namespace {
@@ -42,7 +43,7 @@ struct ImportArgs {
   std::string input, output, model;
   double fps_in = 0, fps_out = 50;
   std::optional<double> start, end;
-  std::string frames;
+  std::string frames, task;
   bool no_fk = false, store = false;
 };
 
@@ -64,7 +65,8 @@ void RunImport(const ImportArgs& a) {
   }
   motion::MjModelPtr model;
   if (!a.no_fk) model = motion::LoadMjModel(ModelPath(a.model));
-  const Clip clip = motion::ImportClip(a.input, o, model.get());
+  Clip clip = motion::ImportClip(a.input, o, model.get());
+  if (!a.task.empty()) clip.metadata["task"] = a.task;
   motion::WriteClipNpz(clip, a.output, !a.store);
   fmt::print("{}: {} frames at {} fps ({:.2f} s){}{}, from {}\n", a.output, clip.frames(), clip.fps,
              clip.duration(),
@@ -198,6 +200,11 @@ void AddMotionCommands(CLI::App& app) {
   frames->excludes(start)->excludes(end);
   import_cmd->add_option("--model", args->model,
                          "MJCF for forward kinematics (default configs/robots/g1_29dof.xml)");
+  import_cmd
+      ->add_option("--task", args->task,
+                   "record the task the clip belongs to (metadata 'task', what `dart "
+                   "tracker train --task auto` reads)")
+      ->check(CLI::IsMember(tasks::TaskNames()));
   import_cmd->add_flag("--no-fk", args->no_fk, "do not fill body poses by forward kinematics");
   import_cmd->add_flag("--store", args->store,
                        "write the npz uncompressed (np.savez) instead of deflated");

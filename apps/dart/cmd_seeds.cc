@@ -147,7 +147,7 @@ void RunPanel(const PanelArgs& a) {
   const seeds::SeedOptions options = seeds::SeedOptions::Load(a.config);
   const std::vector<Eigen::Vector2d> grid =
       seeds::PanelGrid(*task, {a.distances, a.angles, a.heights});
-  const std::unique_ptr<tracking::Tracker> tracker = TrackerFromFlags(a.tracker, a.tracker_config);
+  const std::unique_ptr<tracking::Tracker> tracker = TrackerFromFlags(a.tracker, a.tracker_config, *task);
   const fitness::FitnessFunction fit = FitnessFromFlag(a.fitness_config);
   const robot::RobotModel robot = robot::RobotModel::Load();
   Progress progress(fmt::format("panel {}", a.task), static_cast<int64_t>(grid.size()),

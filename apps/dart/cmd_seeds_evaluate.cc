@@ -280,9 +280,7 @@ json EvaluateSeeds(const RunSpec& spec, const robot::RobotModel& model, const fs
   for (const SeedSpec& seed : spec.seeds) {
     const motion::Clip reference = motion::ReadClip(run_dir / "seeds" / (seed.name + ".npz"));
     const auto task = tasks::LoadTask(seed.task);
-    const auto tracker = seed.tracker_options
-                             ? tracking::MakeTracker(spec.tracker, *seed.tracker_options)
-                             : tracking::MakeTracker(spec.tracker);
+    const auto tracker = tracking::MakeTracker(spec.tracker, *task, seed.tracker_options);
     tracking::EvalOptions options;
     options.progress = true;
     const tracking::EvalReport report =

@@ -1,10 +1,15 @@
-// dart tracker train: the tracking policy's training (issue 21; stage 1, DAgger from `wbc`,
-// common/policy_train). A thin front: reads the clips and the options, prints a line per round,
-// saves the checkpoint after every round (docs/policy.md).
+// dart tracker train | export: the tracking policy's training (issue 21; stage 1, DAgger from
+// `wbc`, common/policy_train) and its ONNX export for the robot (common/policy_export). A thin
+// front: reads the clips and the options, prints a line per round, saves the checkpoint after
+// every round (docs/policy.md).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +21,9 @@
 #include "dart/core/paths.h"
 #include "dart/motion/clip_io.h"
 #include "dart/policy/mlp_policy.h"
+#include "dart/policy_export/onnx_export.h"
 #include "dart/policy_train/dagger.h"
+#include "dart/robot/robot_model.h"
 #include "dart/sim/scene.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
@@ -28,7 +35,7 @@ namespace fs = std::filesystem;
 
 void AddTrain(CLI::App& group) {
   struct Args {
-    std::string clips, task = "none", output, config, resume, stage = "dagger";
+    std::string clips, task = "auto", output, config, resume, stage = "dagger";
     std::vector<std::string> overrides;
     int rounds = 0;
   };
@@ -36,7 +43,9 @@ void AddTrain(CLI::App& group) {
   CLI::App* cmd = group.add_subcommand(
       "train", "Train the tracking policy on clips (stage dagger: DAgger from wbc)");
   cmd->add_option("--clips", a->clips, "Folder of .npz/.csv clips (or one clip)")->required();
-  cmd->add_option("--task", a->task, "Task whose box is in the scene (none: no box)")
+  cmd->add_option("--task", a->task,
+                  "Task of every clip (its box in the scene, its tracker options for the "
+                  "teacher); auto: each clip's own (its metadata 'task'; none when it has none)")
       ->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Policy checkpoint to write (.npz), after every round")
       ->required();
@@ -55,13 +64,26 @@ void AddTrain(CLI::App& group) {
     for (const auto& o : a->overrides) cfg.ApplyOverride(o);
     policy_train::DaggerOptions options = policy_train::DaggerOptions::FromConfig(cfg);
     if (a->rounds > 0) options.rounds = a->rounds;
-    const std::unique_ptr<tasks::Task> task = tasks::LoadTask(a->task);
+    std::map<std::string, std::shared_ptr<const tasks::Task>> tasks_by_name;
+    auto task_named = [&](const std::string& name) {
+      auto& t = tasks_by_name[name];
+      if (!t) t = tasks::LoadTask(name);
+      return t;
+    };
     std::vector<policy_train::TrainingClip> clips;
+    std::map<std::string, int> per_task;
     for (const fs::path& f : ClipFiles(a->clips)) {
       policy_train::TrainingClip c;
       c.name = f.filename().string();
       c.clip = motion::ReadClip(f);
-      c.scene = tracking::TaskSceneOptions(*task, c.clip);
+      const std::string name = ClipTask(a->task, c.clip);
+      try {
+        c.task = task_named(name);
+      } catch (const Error& e) {
+        Fail("{}: {}", f.string(), e.what());
+      }
+      c.scene = tracking::TaskSceneOptions(*c.task, c.clip);
+      ++per_task[name];
       clips.push_back(std::move(c));
     }
     policy::MlpPolicy policy =
@@ -69,11 +91,14 @@ void AddTrain(CLI::App& group) {
             ? policy::MlpPolicy::Init(options.observation, options.hidden,
                                       sim::Scene(clips.front().scene).joints(), options.seed)
             : policy::MlpPolicy::Load(a->resume);
+    std::string counts;
+    for (const auto& [name, n] : per_task)
+      counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, name);
     fmt::print(
-        "dart tracker train: {} clip(s), {} round(s) of {} episodes, observation {} ({}), "
+        "dart tracker train: {} clip(s) ({}), {} round(s) of {} episodes, observation {} ({}), "
         "teacher {}\n",
-        clips.size(), options.rounds, options.episodes, policy::ToString(policy.observation_set()),
-        policy.observation_size(), options.teacher);
+        clips.size(), counts, options.rounds, options.episodes,
+        policy::ToString(policy.observation_set()), policy.observation_size(), options.teacher);
     const fs::path log = fs::path(a->output).replace_extension(".csv");
     std::ofstream csv(log, a->resume.empty() ? std::ios::trunc : std::ios::app);
     if (a->resume.empty()) csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s\n";
@@ -94,12 +119,52 @@ void AddTrain(CLI::App& group) {
   });
 }
 
+void AddExport(CLI::App& group) {
+  struct Args {
+    std::string checkpoint, output, clip;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = group.add_subcommand(
+      "export", "Write a policy checkpoint as ONNX (opset 11) for the robot, BeyondMimic's layout");
+  cmd->add_option("checkpoint", a->checkpoint, "Policy checkpoint (.npz of dart tracker train)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", a->output, "ONNX file to write")->required();
+  cmd->add_option("--clip", a->clip,
+                  "Embed this reference (50 fps): inputs obs and time_step, outputs the actions "
+                  "and the reference at that step, as BeyondMimic's exporter writes")
+      ->check(CLI::ExistingFile);
+  cmd->callback([a] {
+    const policy::MlpPolicy policy = policy::MlpPolicy::Load(a->checkpoint);
+    policy_export::OnnxExportOptions options;
+    options.run_path = fs::absolute(a->checkpoint).string();
+    std::optional<motion::Clip> clip;
+    std::optional<robot::RobotModel> robot;
+    if (!a->clip.empty()) {
+      clip = motion::ReadClip(a->clip);
+      robot = robot::RobotModel::Load();
+      options.reference = &*clip;
+      options.model = robot->model();
+    }
+    policy_export::ExportOnnx(policy, a->output, options);
+    const policy_export::OnnxInfo info = policy_export::ReadOnnx(a->output);
+    fmt::print(
+        "wrote {} ({} bytes): opset {}, inputs {}, outputs {}; observation {} ({}), "
+        "stage {} ({} iterations){}\n",
+        a->output, fs::file_size(a->output), info.opset, fmt::join(info.inputs, ", "),
+        fmt::join(info.outputs, ", "), policy::ToString(policy.observation_set()),
+        policy.observation_size(), policy.stage, policy.iterations,
+        clip ? fmt::format("; reference {} ({} frames)", a->clip, clip->frames()) : "");
+  });
+}
+
 }  // namespace
 
 void AddTrackerCommands(CLI::App& app) {
-  CLI::App* group = app.add_subcommand("tracker", "The tracking policy: train");
+  CLI::App* group = app.add_subcommand("tracker", "The tracking policy: train, export");
   group->require_subcommand(1);
   AddTrain(*group);
+  AddExport(*group);
 }
 
 }  // namespace dart::cli

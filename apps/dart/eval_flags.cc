@@ -6,9 +6,10 @@
 namespace dart::cli {
 
 std::unique_ptr<tracking::Tracker> TrackerFromFlags(const std::string& name,
-                                                    const std::string& config_file) {
-  return config_file.empty() ? tracking::MakeTracker(name)
-                             : tracking::MakeTracker(name, Config::Load(config_file));
+                                                    const std::string& config_file,
+                                                    const tasks::Task& task) {
+  return config_file.empty() ? tracking::MakeTracker(name, task)
+                             : tracking::MakeTracker(name, task, Config::Load(config_file));
 }
 
 fitness::FitnessFunction FitnessFromFlag(const std::string& config_file) {

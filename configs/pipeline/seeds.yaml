@@ -28,10 +28,9 @@ seeds:
 authored_seeds:
   tasks: [push, kick, handoff, pick_place]   # [] for none
   config: seeds/default.yaml                 # under configs/
-  # Tracker option overrides per task: the pushes are tracked with the measured hand-box
-  # contact forces as the hands' loads (the model of a gripped box knows no push force).
-  tracker_options:
-    push: {hand_forces: measured}
+  # Tracker option overrides per task, over the task's own (configs/tasks/<task>.yaml
+  # tracker_options), e.g.  tracker_options: {kick: {filter: false}}
+  tracker_options: {}
 
 # Every seed is tracked in MuJoCo and scored (runs/<name>/rollouts/, report/eval_<seed>.json).
 eval:

@@ -25,6 +25,12 @@ box:
   size: [0.32, 0.30, 0.30]  # m, full extent; fits between the G1's hands
   mass: 2.0                 # kg
   friction: 0.8
+# Options of the trackers for this task's references, over each tracker's defaults (a
+# --tracker-config or a pipeline's eval.tracker_options overrides these in turn): the pushes are
+# tracked with the measured hand-box contact forces as the hands' loads (the model of a gripped
+# box knows no push force; docs/control.md).
+tracker_options:
+  wbc: {hand_forces: measured}
 contacts:
   distance: 0.05          # m: a hand probe this close to the box surface in the reference = contact
   pairs:

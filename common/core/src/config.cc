@@ -39,6 +39,16 @@ void CollectKeys(const YAML::Node& node, const std::string& prefix, std::vector<
   }
 }
 
+YAML::Node MergeNodes(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    out[key] = out[key].IsDefined() ? MergeNodes(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
 std::string Parent(const std::string& key) {
   const auto dot = key.rfind('.');
   return dot == std::string::npos ? std::string() : key.substr(0, dot);
@@ -256,10 +266,30 @@ void Config::CheckNoUnknownKeys() const {
     }
     const std::string near = NearestName(Leaf(key), siblings);
     Fail("{}: unknown key '{}'{}", file(), key,
-         near.empty() ? std::string()
-                      : fmt::format("; did you mean '{}'?",
-                                    parent.empty() ? near : parent + "." + near));
+         near.empty()
+             ? std::string()
+             : fmt::format("; did you mean '{}'?", parent.empty() ? near : parent + "." + near));
   }
+}
+
+std::string Config::SubtreeText(const std::string& key) const {
+  const Config section = Section(key, /*optional=*/true);
+  std::vector<std::string> present;
+  CollectKeys(section.node_, section.prefix_, present);
+  state_->known.insert(present.begin(), present.end());
+  if (section.node_.size() == 0) return "{}";
+  YAML::Emitter out;
+  out << YAML::Flow << section.node_;
+  return out.c_str();
+}
+
+Config Config::Merge(const Config& base, const Config& over) {
+  YAML::Node merged = MergeNodes(base.node_, over.node_);
+  if (!merged.IsMap()) merged = YAML::Node(YAML::NodeType::Map);
+  YAML::Emitter out;
+  out << merged;
+  return Parse(merged.size() == 0 ? std::string("{}") : std::string(out.c_str()),
+               base.file() + " + " + over.file());
 }
 
 void Config::ApplyOverride(const std::string& assignment) {

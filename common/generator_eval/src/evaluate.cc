@@ -42,8 +42,8 @@ PhysicsOutcome TrackClip(const tasks::Task& task, const motion::Clip& clip,
   try {
     std::unique_ptr<tracking::Tracker> tracker =
         options.tracker_config.empty()
-            ? tracking::MakeTracker(options.tracker)
-            : tracking::MakeTracker(options.tracker, Config::Load(options.tracker_config));
+            ? tracking::MakeTracker(options.tracker, task)
+            : tracking::MakeTracker(options.tracker, task, Config::Load(options.tracker_config));
     const tracking::EvalReport r = tracking::EvaluateReference(task, *tracker, clip, fit);
     p.completed = r.rollout.completed;
     p.fell = r.rollout.fell;

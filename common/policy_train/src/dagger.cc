@@ -1,12 +1,15 @@
 #include "dart/policy_train/dagger.h"
 
+#include <fmt/format.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -74,7 +77,7 @@ struct ActorNet : nn::Module {
   explicit ActorNet(const policy::MlpPolicy& p) {
     for (size_t l = 0; l < p.layers().size(); ++l) {
       const auto& layer = p.layers()[l];
-      auto linear = register_module("l" + std::to_string(l),
+      auto linear = register_module(fmt::format("l{}", l),
                                     nn::Linear(static_cast<int64_t>(layer.weight.cols()),
                                                static_cast<int64_t>(layer.weight.rows())));
       torch::NoGradGuard guard;
@@ -121,17 +124,22 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
   std::mutex error_mutex;
   std::string error;
   auto worker = [&](int w) {
-    std::unique_ptr<tracking::Tracker> teacher;
-    try {
-      teacher = tracking::MakeTracker(
-          options.teacher,
-          Config::Parse(options.teacher_config.empty() ? "{}" : options.teacher_config,
-                        "dagger teacher"));
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      error = e.what();
-      return;
-    }
+    // One teacher per task: each task's references are tracked with its tracker_options.
+    std::map<const tasks::Task*, std::unique_ptr<tracking::Tracker>> teachers;
+    const std::optional<Config> teacher_overrides =
+        options.teacher_config.empty()
+            ? std::nullopt
+            : std::optional<Config>(Config::Parse(options.teacher_config, "dagger teacher_config"));
+    auto teacher_for = [&](const TrainingClip& c) -> tracking::Tracker& {
+      auto& t = teachers[c.task.get()];
+      if (!t) {
+        t = c.task ? tracking::MakeTracker(options.teacher, *c.task, teacher_overrides)
+                   : tracking::MakeTracker(options.teacher,
+                                           teacher_overrides.value_or(Config::Parse(
+                                               "{}", "<defaults of the dagger teacher>")));
+      }
+      return *t;
+    };
     tracking::PolicyTracker student(policy);
     for (int i = next++; i < options.episodes; i = next++) {
       std::mt19937_64 rng(seed * 1000003ULL + static_cast<uint64_t>(i));
@@ -149,7 +157,7 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
               : beta;
       try {
         sim::Scene scene(c.scene);
-        DaggerTracker dagger(*teacher, student, step_beta, rng(), options.action_clip, r.obs,
+        DaggerTracker dagger(teacher_for(c), student, step_beta, rng(), options.action_clip, r.obs,
                              r.labels);
         const tracking::RolloutResult out = tracking::RunRollout(scene, dagger, c.clip, ro);
         r.completed = out.completed;

@@ -127,6 +127,14 @@ TaskSpec ReadTaskSpec(const TaskEntry& entry, const Config& config) {
       }
     }
   }
+
+  // Per-tracker options for this task's references (tracker name -> YAML of option overrides);
+  // dart::tracking::MakeTracker(name, task, ...) checks the names and keys.
+  const Config trackers = config.Section("tracker_options", /*optional=*/true);
+  for (const std::string& tracker : trackers.Keys()) {
+    trackers.Section(tracker);  // a mapping, or a clear error now
+    spec.tracker_options.emplace(tracker, trackers.SubtreeText(tracker));
+  }
   return spec;
 }
 

@@ -1,5 +1,9 @@
 #include "dart/tracking/tracker.h"
 
+#include <fmt/ranges.h>
+
+#include <algorithm>
+
 #include "dart/core/error.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/policy_tracker.h"
@@ -58,6 +62,34 @@ std::unique_ptr<Tracker> MakeTracker(const std::string& name, const Config& conf
 
 std::unique_ptr<Tracker> MakeTracker(const std::string& name) {
   return MakeTracker(name, Config::Parse("{}", "<defaults of tracker " + name + ">"));
+}
+
+Config TaskTrackerConfig(const std::string& name, const tasks::Task& task,
+                         const std::optional<Config>& overrides) {
+  const auto& per_tracker = task.spec().tracker_options;
+  const std::vector<std::string> names = TrackerNames();
+  for (const auto& [tracker, text] : per_tracker) {
+    if (std::find(names.begin(), names.end(), tracker) == names.end()) {
+      const std::string near = NearestName(tracker, names);
+      Fail("{}: key 'tracker_options.{}': not a registered tracker ({}){}", task.spec().file,
+           tracker, fmt::join(names, ", "),
+           near.empty() ? "" : fmt::format("; did you mean '{}'?", near));
+    }
+  }
+  const auto it = per_tracker.find(name);
+  Config base =
+      it == per_tracker.end()
+          ? Config::Parse("{}", "<defaults of tracker " + name + ">")
+          : Config::Parse(
+                it->second,
+                fmt::format("{} (tracker_options.{})",
+                            task.spec().file.empty() ? task.name() : task.spec().file, name));
+  return overrides ? Config::Merge(base, *overrides) : base;
+}
+
+std::unique_ptr<Tracker> MakeTracker(const std::string& name, const tasks::Task& task,
+                                     const std::optional<Config>& overrides) {
+  return MakeTracker(name, TaskTrackerConfig(name, task, overrides));
 }
 
 }  // namespace dart::tracking

@@ -72,10 +72,10 @@ dart::msg::EvalResult JobEvaluator::Evaluate(const dart::msg::EvalJob& job,
     motion::ComputeForwardKinematics(robot_.model(), reference);
     r.clip_s = reference.duration();
     const std::string config = job.tracker_config();
-    const auto tracker =
-        config.empty()
-            ? tracking::MakeTracker(r.tracker)
-            : tracking::MakeTracker(r.tracker, Config::Parse(config, what + " tracker_config"));
+    const auto tracker = tracking::MakeTracker(
+        r.tracker, task,
+        config.empty() ? std::nullopt
+                       : std::optional<Config>(Config::Parse(config, what + " tracker_config")));
     const tracking::EvalReport report =
         tracking::EvaluateReference(task, *tracker, reference, fitness_);
     archive::SetFitness(report.fitness, r);

@@ -1,9 +1,10 @@
+#include "dart/core/config.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "dart/core/config.h"
 #include "dart/core/error.h"
 
 namespace dart {
@@ -48,10 +49,10 @@ TEST(Config, ReadsTypedValues) {
 TEST(Config, MissingKeyNamesFileKeyExpectationAndNearest) {
   const Config cfg = Config::Parse(kText, "test.yaml");
   const std::string msg = ErrorOf([&] { cfg.Section("robot").GetString("modle"); });
-  EXPECT_NE(msg.find("test.yaml: missing key 'robot.modle' (expected a string)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("test.yaml: missing key 'robot.modle' (expected a string)"), std::string::npos)
+      << msg;
   EXPECT_NE(msg.find("robot.model"), std::string::npos) << msg;
 }
-
 
 TEST(Config, MistypedValueNamesLineAndWhatWasFound) {
   const Config cfg = Config::Parse(kText, "test.yaml");
@@ -63,7 +64,8 @@ TEST(Config, OutOfRangeValueIsReported) {
   const Config cfg = Config::Parse(kText, "test.yaml");
   const std::string msg =
       ErrorOf([&] { cfg.Section("robot").GetDouble("kp_scale", Range::Between(0, 1)); });
-  EXPECT_EQ(msg, "test.yaml:4: key 'robot.kp_scale': expected a finite number in [0, 1], got '1.5'");
+  EXPECT_EQ(msg,
+            "test.yaml:4: key 'robot.kp_scale': expected a finite number in [0, 1], got '1.5'");
   const std::string list_msg =
       ErrorOf([&] { cfg.Section("eval").GetDoubles("gains", 3, Range::AtMost(2)); });
   EXPECT_NE(list_msg.find("expected a finite number <= 2, got '3'"), std::string::npos) << list_msg;
@@ -109,6 +111,30 @@ TEST(Config, OverridesReplaceAndCreateKeys) {
   EXPECT_EQ(cfg.Section("eval").GetInt("workers"), 8);
   EXPECT_EQ(cfg.Section("eval").Section("new").GetDoubles("key"), (std::vector<double>{1, 2}));
   EXPECT_FALSE(ErrorOf([&] { cfg.ApplyOverride("novalue"); }).empty());
+}
+
+TEST(Config, SubtreeTextMarksTheSectionKnown) {
+  const Config cfg = Config::Parse("a: 1\nopaque:\n  x: {y: 2}\n  z: [1, 2]\n", "t.yaml");
+  cfg.GetInt("a");
+  const Config again = Config::Parse(cfg.SubtreeText("opaque"), "again");
+  EXPECT_EQ(again.Section("x").GetInt("y"), 2);
+  EXPECT_EQ(again.GetDoubles("z"), (std::vector<double>{1, 2}));
+  EXPECT_NO_THROW(cfg.CheckNoUnknownKeys());
+  EXPECT_EQ(cfg.SubtreeText("absent"), "{}");
+}
+
+TEST(Config, MergeLaysKeysOverKeys) {
+  const Config base = Config::Parse("a: 1\nm: {x: 1, y: 2}\nl: [1, 2]\n", "base.yaml");
+  const Config over = Config::Parse("m: {y: 3, z: 4}\nl: [5]\nb: 2\n", "over.yaml");
+  const Config merged = Config::Merge(base, over);
+  EXPECT_EQ(merged.GetInt("a"), 1);
+  EXPECT_EQ(merged.GetInt("b"), 2);
+  EXPECT_EQ(merged.Section("m").GetInt("x"), 1);
+  EXPECT_EQ(merged.Section("m").GetInt("y"), 3);
+  EXPECT_EQ(merged.Section("m").GetInt("z"), 4);
+  EXPECT_EQ(merged.GetDoubles("l"), (std::vector<double>{5}));
+  EXPECT_EQ(merged.file(), "base.yaml + over.yaml");
+  EXPECT_EQ(Config::Merge(Config::Parse("{}", "e"), Config::Parse("{}", "f")).Keys().size(), 0u);
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ TEST(Dagger, AStudentOfWbcStandsWhereAFreshNetworkFalls) {
   o.hidden = {128, 128};
   o.threads = 1;
   o.seed = 1;
-  std::vector<TrainingClip> clips = {{"stand", stand, {}}};
+  std::vector<TrainingClip> clips = {{"stand", stand, {}, nullptr}};
   const std::vector<DaggerRound> rows = TrainDagger(fresh, clips, o);
   ASSERT_EQ(rows.size(), 5u);
   EXPECT_EQ(fresh.stage, "dagger");

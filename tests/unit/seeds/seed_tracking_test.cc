@@ -22,15 +22,18 @@ tracking::EvalReport Track(const std::string& task_name, size_t index,
   const auto task = tasks::LoadTask(task_name);
   const std::vector<Seed> seeds = MakeDefaultSeeds(task_name);
   EXPECT_LT(index, seeds.size());
-  const auto tracker = tracking::MakeTracker("wbc", Config::Parse(tracker_yaml, "<test>"));
+  // The task's tracker_options under the test's own, as `dart eval` builds it.
+  const auto tracker =
+      tracking::MakeTracker("wbc", *task, Config::Parse(tracker_yaml, "<test>"));
   const fitness::FitnessFunction fit;
   return tracking::EvaluateReference(*task, *tracker, seeds.at(index).clip, fit);
 }
 
-// The pushes need the measured hand-box forces as the hands' loads (what `dart run` uses for
-// them): the box slides about a metre (the goal's distance), towards the goal.
+// The pushes need the measured hand-box forces as the hands' loads: configs/tasks/push.yaml's
+// tracker_options give them to every command (plain `dart eval` included): the box slides about
+// a metre (the goal's distance), towards the goal.
 TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
-  const tracking::EvalReport r = Track("push", 0, "hand_forces: measured");
+  const tracking::EvalReport r = Track("push", 0);
   EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
   ASSERT_TRUE(r.errors.has_box);
   // Measured (docs/seeds.md): the box ends 0.23 m from the reference's, lifted at most 0.03 m,

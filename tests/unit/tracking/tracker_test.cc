@@ -7,6 +7,8 @@
 #include "dart/motion/forward_kinematics.h"
 #include "dart/policy/mlp_policy.h"
 #include "dart/robot/robot_model.h"
+#include "dart/tasks/task_registry.h"
+#include "dart/test_support/expect_error.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/tracking/rollout.h"
 #include "test_clips.h"
@@ -67,6 +69,31 @@ TEST(TrackerRegistry, UnknownConfigKeyIsReported) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'kp_scale'?"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(TrackerRegistry, TaskTrackerOptionsLieUnderTheUsersOverrides) {
+  // configs/tasks/push.yaml tracks pushes with the measured hand forces; other tasks keep the
+  // tracker's defaults; a user's config wins over the task's key by key.
+  const auto push = tasks::LoadTask("push");
+  const auto pick = tasks::LoadTask("pick_place");
+  EXPECT_EQ(TaskTrackerConfig("wbc", *push).GetString("hand_forces"), "measured");
+  EXPECT_FALSE(TaskTrackerConfig("wbc", *pick).Has("hand_forces"));
+  EXPECT_FALSE(TaskTrackerConfig("playback", *push).Has("hand_forces"));
+  const Config user = Config::Parse("hand_forces: model\nfilter: false\n", "user.yaml");
+  const Config merged = TaskTrackerConfig("wbc", *push, user);
+  EXPECT_EQ(merged.GetString("hand_forces"), "model");
+  EXPECT_FALSE(merged.GetBool("filter"));
+  EXPECT_NE(MakeTracker("wbc", *push, user), nullptr);
+  // A bad key of either layer is reported with its origin.
+  test_support::ExpectError(
+      [&] { MakeTracker("wbc", *push, Config::Parse("hand_force: model\n", "user.yaml")); },
+      {"hand_force"});
+  const auto typo = tasks::LoadTask("push", {"tracker_options.wbcc.filter=false"});
+  test_support::ExpectError([&] { MakeTracker("wbc", *typo); },
+                            {"tracker_options.wbcc", "did you mean 'wbc'?"});
+  const auto bad_value = tasks::LoadTask("push", {"tracker_options.wbc.hand_forces=gripped"});
+  test_support::ExpectError([&] { MakeTracker("wbc", *bad_value); },
+                            {"push.yaml (tracker_options.wbc)", "gripped"});
 }
 
 }  // namespace

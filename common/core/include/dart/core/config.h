@@ -72,6 +72,13 @@ class Config {
   // Marks keys as known without reading them (e.g. reserved or documentation-only keys).
   void Declare(const std::vector<std::string>& keys) const;
 
+  // The YAML text of the mapping `key` (optional: "{}" when absent), every key under it marked
+  // as known: for a section that another component reads and checks (a task's tracker options).
+  std::string SubtreeText(const std::string& key) const;
+  // `over`'s keys laid over `base`'s, mappings merged key by key (lists and values replaced); the
+  // result names both origins in its errors ("base + over").
+  static Config Merge(const Config& base, const Config& over);
+
   // Overrides from "a.b.c=value" strings (command line --set), applied before reads.
   void ApplyOverride(const std::string& assignment);
 

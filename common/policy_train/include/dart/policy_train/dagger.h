@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "dart/motion/clip.h"
 #include "dart/policy/mlp_policy.h"
 #include "dart/sim/scene.h"
+#include "dart/tasks/task.h"
 
 namespace dart::policy_train {
 
@@ -60,11 +62,13 @@ struct DaggerRound {
   double wall_s = 0;
 };
 
-// One training reference and the scene it runs in (its box: tracking::ResolveBox).
+// One training reference, the scene it runs in (its box: tracking::ResolveBox) and its task
+// (whose tracker_options the teacher takes; null: the teacher's own defaults).
 struct TrainingClip {
   std::string name;
   motion::Clip clip;
   sim::SceneOptions scene;
+  std::shared_ptr<const tasks::Task> task;
 };
 
 // What a round reports as it ends, with the policy as it is then (to save it).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -53,6 +54,10 @@ struct TaskSpec {
   std::optional<BoxSpec> box;  // absent for the `none` task
   std::vector<ContactPair> contacts;
   ContactRule contact_rule;
+  // `tracker_options:` of the task's YAML: per tracker name, the YAML text of the options its
+  // references are tracked with (overrides of the tracker's defaults; a user's tracker config
+  // overrides these in turn). dart::tracking::MakeTracker(name, task, ...) applies them.
+  std::map<std::string, std::string> tracker_options;
 };
 
 class Task {

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "dart/motion/clip.h"
 #include "dart/sim/pd_control.h"
 #include "dart/sim/scene.h"
+#include "dart/tasks/task.h"
 
 namespace dart::tracking {
 
@@ -48,5 +50,14 @@ std::vector<std::string> TrackerNames();
 // defaults; unknown keys are reported). Throws dart::Error naming the nearest registered name.
 std::unique_ptr<Tracker> MakeTracker(const std::string& name, const Config& config);
 std::unique_ptr<Tracker> MakeTracker(const std::string& name);
+// The tracker `name` as `task`'s references are tracked: the task's `tracker_options` for that
+// tracker (configs/tasks/<task>.yaml, e.g. the pushes' measured hand forces) over its defaults,
+// then `overrides` (a user's --tracker-config) over those. Throws dart::Error for a task whose
+// tracker_options name a tracker that is not registered, or for a bad key of either layer.
+std::unique_ptr<Tracker> MakeTracker(const std::string& name, const tasks::Task& task,
+                                     const std::optional<Config>& overrides = std::nullopt);
+// The options that MakeTracker(name, task, overrides) builds with (for reports and jobs).
+Config TaskTrackerConfig(const std::string& name, const tasks::Task& task,
+                         const std::optional<Config>& overrides = std::nullopt);
 
 }  // namespace dart::tracking
