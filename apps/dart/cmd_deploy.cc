@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <memory>
 #include <thread>
 
 #include "cli_checks.h"
@@ -16,8 +17,10 @@
 #include "dart/dds/shutdown_signal.h"
 #include "dart/deploy/deploy_runner.h"
 #include "dart/deploy/network.h"
+#include "dart/deploy/policy_streamer.h"
 #include "dart/deploy/sim_bridge.h"
 #include "dart/motion/clip_io.h"
+#include "dart/policy/mlp_policy.h"
 #include "dart/robot/robot_model.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
@@ -26,7 +29,7 @@ namespace dart::cli {
 namespace {
 
 struct DeployArgs {
-  std::string source, config, interface, task;
+  std::string source, config, interface, task, policy;
   std::optional<int64_t> elite;
   std::vector<double> goal;
   std::optional<int> domain;
@@ -80,6 +83,13 @@ void RunDeployCommand(const DeployArgs& a) {
       a.yes ? "--yes answers the confirmations"
             : "press Enter (or publish DEPLOY_CONFIRM) to leave zero torque, again to "
               "start");
+  if (!a.policy.empty()) {
+    options.policy = std::make_shared<deploy::PolicyStreamer>(policy::MlpPolicy::Load(a.policy),
+                                                              loaded.clip, robot.model());
+    spdlog::info("deploy: streaming with the policy {} ({}, stage {}, {} iterations) at 50 Hz",
+                 a.policy, policy::ToString(options.policy->policy().observation_set()),
+                 options.policy->policy().stage, options.policy->policy().iterations);
+  }
   dds::ShutdownSignal::Install();
   const deploy::RunResult r = deploy::RunDeploy(reference, robot.joints(), options);
   fmt::print(
@@ -165,6 +175,10 @@ void AddDeployCommands(CLI::App& app) {
       ->delimiter(',');
   d->add_option("--task", a->task, "Only elites of this task (with --goal)");
   d->add_option("--config", a->config, "Deploy YAML (default configs/deploy/g1.yaml)");
+  d->add_option("--policy", a->policy,
+                "Stream with this tracking policy (.npz, no_state_estimation) acting at 50 Hz on "
+                "the clip, at its own gains, instead of the clip's joint targets")
+      ->check(CLI::ExistingFile);
   d->add_option("--set", a->sets, "Override a key, e.g. --set phases.soft_start_s=5");
   d->add_option("--domain", a->domain, "DDS domain (robot 0, simulation 1)")
       ->check(Between(0, 232));

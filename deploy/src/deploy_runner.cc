@@ -116,6 +116,7 @@ RunResult RunDeploy(const JointReference& reference, const robot::JointTable& jo
   }
 
   StateMachine machine(config, joints, reference);
+  machine.SetPolicy(options.policy.get());
   TransitionRing ring;
   std::atomic<bool> loop_done{false};
   RunResult result;

@@ -76,6 +76,7 @@ void StateMachine::Enter(DeployState to, double now, bool fault, const char* for
     stream_start_ = now;
     stream_start_tick_ = robot_.tick;
     stream_time_ = 0;
+    if (policy_) policy_->Start(robot_);
   }
 }
 
@@ -228,8 +229,12 @@ const Output& StateMachine::Step(double now, const Inputs& inputs) {
       Hold(first_q_);
       break;
     case DeployState::kStream:
-      Hold(first_q_);
-      reference_.Sample(stream_time_, output_.targets.q, output_.targets.dq);
+      if (policy_) {
+        policy_->Targets(stream_time_, robot_, output_.targets);
+      } else {
+        Hold(first_q_);
+        reference_.Sample(stream_time_, output_.targets.q, output_.targets.dq);
+      }
       break;
     case DeployState::kHoldLast: {
       MotorArray dq;

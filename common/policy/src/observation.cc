@@ -84,7 +84,10 @@ void Rotation6D(const Eigen::Matrix3d& r, double* out6) {
   }
 }
 
-ReferenceTrack::ReferenceTrack(const motion::Clip& clip, const sim::Scene& scene) {
+ReferenceTrack::ReferenceTrack(const motion::Clip& clip, const sim::Scene& scene)
+    : ReferenceTrack(clip, scene.model()) {}
+
+ReferenceTrack::ReferenceTrack(const motion::Clip& clip, const mjModel* model) {
   if (clip.frames() < 1) Fail("policy: the reference has no frames");
   if (clip.joint_pos.cols() != kJoints) {
     Fail("policy: the reference has {} joints, expected {}", clip.joint_pos.cols(), kJoints);
@@ -100,7 +103,7 @@ ReferenceTrack::ReferenceTrack(const motion::Clip& clip, const sim::Scene& scene
   kinematic.root_pos = clip.root_pos;
   kinematic.root_quat = clip.root_quat;
   kinematic.joint_pos = clip.joint_pos;
-  motion::ComputeForwardKinematics(scene.model(), kinematic);
+  motion::ComputeForwardKinematics(model, kinematic);
   const int b = kinematic.BodyIndex(kAnchorBody);
   if (b < 0) Fail("policy: the model has no body '{}'", kAnchorBody);
   const int n = clip.frames();
@@ -118,30 +121,56 @@ Eigen::Quaterniond ReferenceTrack::anchor_quat(int t) const {
   return motion::QuatFromWxyz(anchor_quat_.row(Clamp(t)).data());
 }
 
+void ReferenceTrack::RotateYaw(double yaw) {
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  for (Eigen::Index t = 0; t < anchor_pos_.rows(); ++t) {
+    anchor_pos_.row(t) = (turn * Eigen::Vector3d(anchor_pos_.row(t).transpose())).transpose();
+    motion::QuatToWxyz(turn * motion::QuatFromWxyz(anchor_quat_.row(t).data()),
+                       anchor_quat_.row(t).data());
+  }
+}
+
+RobotSnapshot Snapshot(const sim::Scene& scene) {
+  const mjData* d = scene.data();
+  const sim::SceneIds& ids = scene.ids();
+  RobotSnapshot s;
+  s.anchor_pos = scene.BodyPos(ids.bodies.torso);
+  s.anchor_quat = scene.BodyQuat(ids.bodies.torso);
+  const int r = ids.root_qpos, v = ids.root_dof;
+  const Eigen::Quaterniond root_quat(d->qpos[r + 3], d->qpos[r + 4], d->qpos[r + 5],
+                                     d->qpos[r + 6]);
+  // MuJoCo's free joint: linear velocity in the world frame, angular in the body frame.
+  s.base_lin_vel = root_quat.normalized().toRotationMatrix().transpose() *
+                   Eigen::Vector3d(d->qvel[v], d->qvel[v + 1], d->qvel[v + 2]);
+  s.base_ang_vel = Eigen::Vector3d(d->qvel[v + 3], d->qvel[v + 4], d->qvel[v + 5]);
+  s.q = scene.pd().JointPositions(d);
+  s.dq = scene.pd().JointVelocities(d);
+  if (scene.has_box()) {
+    s.has_box = true;
+    s.box_pos = scene.BodyPos(ids.box_body);
+    s.box_quat = scene.BodyQuat(ids.box_body);
+  }
+  return s;
+}
+
 void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int frame,
                       const sim::Scene& scene, std::span<const float> last_action,
                       std::span<float> out) {
+  sim::JointVector default_q;
+  for (int j = 0; j < kJoints; ++j) default_q[j] = scene.joints()[j].default_q;
+  BuildObservation(set, reference, frame, Snapshot(scene), default_q, last_action, out);
+}
+
+void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int frame,
+                      const RobotSnapshot& robot, const sim::JointVector& default_q,
+                      std::span<const float> last_action, std::span<float> out) {
   const int size = ObservationSize(set);
   if (static_cast<int>(out.size()) != size || static_cast<int>(last_action.size()) != kJoints) {
     Fail("policy: observation buffer of {} (expected {}), last action of {} (expected {})",
          out.size(), size, last_action.size(), kJoints);
   }
-  const mjData* d = scene.data();
-  const sim::SceneIds& ids = scene.ids();
-  const int anchor = ids.bodies.torso;
-  const Eigen::Vector3d robot_anchor_pos = scene.BodyPos(anchor);
-  const Eigen::Matrix3d robot_anchor_rot = scene.BodyQuat(anchor).toRotationMatrix();
-  const Eigen::Matrix3d to_anchor = robot_anchor_rot.transpose();
-  const int r = ids.root_qpos, v = ids.root_dof;
-  const Eigen::Quaterniond root_quat(d->qpos[r + 3], d->qpos[r + 4], d->qpos[r + 5],
-                                     d->qpos[r + 6]);
-  const Eigen::Matrix3d to_base = root_quat.normalized().toRotationMatrix().transpose();
-  // MuJoCo's free joint: linear velocity in the world frame, angular in the body frame.
-  const Eigen::Vector3d lin_world(d->qvel[v], d->qvel[v + 1], d->qvel[v + 2]);
-  const Eigen::Vector3d ang_body(d->qvel[v + 3], d->qvel[v + 4], d->qvel[v + 5]);
-  const sim::JointVector q = scene.pd().JointPositions(d);
-  const sim::JointVector dq = scene.pd().JointVelocities(d);
-  const robot::JointTable& joints = scene.joints();
+  const Eigen::Vector3d& robot_anchor_pos = robot.anchor_pos;
+  const Eigen::Matrix3d to_anchor = robot.anchor_quat.normalized().toRotationMatrix().transpose();
 
   Writer w(out);
   w.PutAll(reference.q(frame));
@@ -149,10 +178,10 @@ void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int f
   const Eigen::Vector3d ref_pos_b = to_anchor * (reference.anchor_pos(frame) - robot_anchor_pos);
   if (set != ObservationSet::kNoStateEstimation) w.PutAll(ref_pos_b);
   w.Put6D(to_anchor * reference.anchor_quat(frame).toRotationMatrix());
-  if (set != ObservationSet::kNoStateEstimation) w.PutAll(to_base * lin_world);
-  w.PutAll(ang_body);
-  for (int j = 0; j < kJoints; ++j) w.Put(q[j] - joints[j].default_q);
-  w.PutAll(dq);
+  if (set != ObservationSet::kNoStateEstimation) w.PutAll(robot.base_lin_vel);
+  w.PutAll(robot.base_ang_vel);
+  for (int j = 0; j < kJoints; ++j) w.Put(robot.q[j] - default_q[j]);
+  w.PutAll(robot.dq);
   for (float a : last_action) w.Put(a);
   if (set == ObservationSet::kHorizon) {
     for (int k = 1; k <= kHorizonSteps; ++k) {
@@ -160,10 +189,9 @@ void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int f
       w.PutAll(to_anchor * (reference.anchor_pos(frame + k) - robot_anchor_pos));
       w.Put6D(to_anchor * reference.anchor_quat(frame + k).toRotationMatrix());
     }
-    if (scene.has_box()) {
-      const Eigen::Vector3d box_pos = scene.BodyPos(ids.box_body);
-      w.PutAll(to_anchor * (box_pos - robot_anchor_pos));
-      w.Put6D(to_anchor * scene.BodyQuat(ids.box_body).toRotationMatrix());
+    if (robot.has_box) {
+      w.PutAll(to_anchor * (robot.box_pos - robot_anchor_pos));
+      w.Put6D(to_anchor * robot.box_quat.normalized().toRotationMatrix());
     } else {
       for (int i = 0; i < 9; ++i) w.Put(0.0);
     }

@@ -14,6 +14,8 @@
 #include "dart/fitness/fitness_function.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/resample.h"
+#include "dart/policy/mlp_policy.h"
+#include "dart/policy_train/dagger.h"
 #include "dart/robot/robot_model.h"
 #include "dart/seeds/seed_maker.h"
 #include "dart/sim/fall_detector.h"
@@ -22,6 +24,7 @@
 #include "dart/test_support/test_domain.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
+#include "test_clips.h"
 #include "unitree_hgPubSubTypes.h"
 
 namespace dart::deploy {
@@ -63,7 +66,8 @@ struct Outcome {
 
 // Runs the bridge (its own participant) and the deploy (another) until the deploy is done.
 Outcome DeployToSim(const motion::Clip& clip, const DeployConfig& config,
-                    SimBridgeOptions bridge_options) {
+                    SimBridgeOptions bridge_options,
+                    std::shared_ptr<PolicyStreamer> policy = nullptr) {
   auto bridge_participant = dds::testing::LoopbackParticipant("sim-bridge");
   auto deploy_participant = dds::testing::LoopbackParticipant("deploy");
   SimBridge bridge(bridge_participant, bridge_options);
@@ -75,6 +79,7 @@ Outcome DeployToSim(const motion::Clip& clip, const DeployConfig& config,
   options.config = config;
   options.auto_confirm = true;
   options.participant = deploy_participant;
+  options.policy = std::move(policy);
   out.deploy = RunDeploy(reference, Robot().joints(), options);
   stop.store(true);
   sim.join();
@@ -130,6 +135,60 @@ TEST(DeployToSim, AStandingClipIsHeld) {
   // Measured: lowest 0.7567 m from 0.7585 m, tilt at most 0.049 rad (the default pose's own).
   EXPECT_GT(min_z, z0 - 0.01);
   EXPECT_LT(max_tilt, 0.065);
+}
+
+// The tracking policy on the stream (issue 21): a student of wbc, distilled on a standing
+// reference (DAgger, 6 rounds, as tests/unit/policy_train), holds the G1 up at the joint table's
+// gains for the whole stream, where the same clip streamed as joint targets at those gains tips
+// the robot over (PdStand in tests/unit/sim: within 2 s).
+TEST(DeployToSim, APolicyHoldsTheRobotWherePdAtItsGainsFalls) {
+  constexpr double kSeconds = 6.0;
+  // The standing reference with its root (the deploy's StandingClip has joints only).
+  const motion::Clip stand = tracking::testing::StandingClip(200);
+  const sim::Scene scene;
+  policy::MlpPolicy student = policy::MlpPolicy::Init(policy::ObservationSet::kNoStateEstimation,
+                                                      {128, 128}, scene.joints(), 1);
+  policy_train::DaggerOptions o;
+  o.rounds = 6;
+  o.episodes = 4;
+  o.max_episode_frames = 150;
+  o.epochs = 20;
+  o.hidden = {128, 128};
+  o.threads = 1;
+  o.seed = 1;
+  policy_train::TrainDagger(student, {{"stand", stand, {}, nullptr}}, o);
+
+  DeployConfig config = SimConfig();
+  config.phases.soft_start_s = 0.2;
+  config.phases.hold_min_s = 0.05;
+  SimBridgeOptions bridge;
+  bridge.hold_until_command = true;
+  const motion::Clip clip = tracking::testing::StandingClip(static_cast<int>(kSeconds * 50) + 1);
+  auto lowest = [&](const Outcome& run) {
+    const double start = run.deploy.stream_start_tick / 1000.0 - run.bridge.held_s;
+    const int first = static_cast<int>(std::lround(start * 50));
+    const int last = std::min(run.recording.frames() - 1, first + static_cast<int>(kSeconds * 50));
+    double min_z = 1e9;
+    for (int t = first; t <= last; ++t) min_z = std::min(min_z, run.recording.root_pos(t, 2));
+    return min_z;
+  };
+  auto streamer = std::make_shared<PolicyStreamer>(student, clip, Robot().model());
+  const Outcome with_policy = DeployToSim(clip, config, bridge, streamer);
+  const Outcome with_pd = DeployToSim(clip, config, bridge);
+  const double z0 = with_policy.recording.root_pos(0, 2);
+  std::cout << "standing " << kSeconds << " s at the table's gains: policy (" << streamer->steps()
+            << " steps, heading offset " << streamer->heading_offset() << " rad) lowest pelvis "
+            << lowest(with_policy) << " m, faulted " << with_policy.deploy.faulted << "; PD lowest "
+            << lowest(with_pd) << " m, faulted " << with_pd.deploy.faulted << " (from " << z0
+            << " m)\n";
+  EXPECT_FALSE(with_policy.deploy.faulted) << FaultReason(with_policy.deploy);
+  // 50 Hz over the stream (300 steps for 6 s), give or take the last.
+  EXPECT_NEAR(streamer->steps(), kSeconds * 50, 2);
+  // Measured: lowest 0.7386 m from 0.7585 m (2.0 cm); PD damped 0.75 s into the stream (an
+  // ankle past its soft limit). Bound: 3 cm.
+  EXPECT_GT(lowest(with_policy), z0 - 0.03);
+  // Plain PD tips over: the deploy damps on the tilt, or the pelvis sinks.
+  EXPECT_TRUE(with_pd.deploy.faulted || lowest(with_pd) < z0 - 0.15);
 }
 
 // Mean |joint error| (rad) of `rollout` frames from `first` against reference frames 0..n-1.

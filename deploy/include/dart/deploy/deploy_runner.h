@@ -13,6 +13,7 @@
 
 #include "dart/dds/participant.h"
 #include "dart/deploy/deploy_config.h"
+#include "dart/deploy/policy_streamer.h"
 #include "dart/deploy/reference.h"
 #include "dart/deploy/state_machine.h"
 #include "dart/robot/joint_table.h"
@@ -30,6 +31,8 @@ struct RunOptions {
   bool stdin_confirm = false;  // Enter on stdin confirms
   // The participant to use (tests hand in a loopback one); null: MakeParticipant(config.network).
   std::shared_ptr<dds::Participant> participant;
+  // Streams with this policy's targets (policy_streamer.h); null: the clip's joint targets.
+  std::shared_ptr<PolicyStreamer> policy;
 };
 
 struct RunResult {

@@ -17,6 +17,7 @@
 
 #include "dart/deploy/deploy_config.h"
 #include "dart/deploy/low_cmd.h"
+#include "dart/deploy/policy_streamer.h"
 #include "dart/deploy/reference.h"
 #include "dart/robot/joint_table.h"
 
@@ -62,6 +63,10 @@ class StateMachine {
   // outlive the machine.
   StateMachine(const DeployConfig& config, const robot::JointTable& joints,
                const JointReference& reference);
+  // While streaming, the policy's targets instead of the clip's (the clip still sets the
+  // stream's duration, the soft start's pose and hold_last's); null: the clip's. Must outlive
+  // the machine.
+  void SetPolicy(PolicyStreamer* policy) { policy_ = policy; }
 
   // A LowState sample received at `now` (seconds on any monotonic clock).
   void OnLowState(double now, const RobotState& state);
@@ -90,6 +95,7 @@ class StateMachine {
 
   DeployConfig config_;
   const JointReference& reference_;
+  PolicyStreamer* policy_ = nullptr;
   MotorArray kp_{}, kd_{}, lower_{}, upper_{}, torque_bound_{};
   DeployState state_ = DeployState::kWaitState;
   double entered_ = -1;  // `now` when the current state began (-1: before the first Step)

@@ -54,8 +54,10 @@ void Rotation6D(const Eigen::Matrix3d& r, double* out6);
 class ReferenceTrack {
  public:
   ReferenceTrack() = default;
-  // Throws dart::Error when the clip has no frames or the wrong number of joints.
+  // Throws dart::Error when the clip has no frames or the wrong number of joints. The anchor by
+  // forward kinematics on `model` (the scene's, or the robot's MJCF on the deploy).
   ReferenceTrack(const motion::Clip& clip, const sim::Scene& scene);
+  ReferenceTrack(const motion::Clip& clip, const mjModel* model);
 
   int frames() const { return static_cast<int>(q_.rows()); }
   // Frame t clamped to [0, frames - 1].
@@ -65,14 +67,36 @@ class ReferenceTrack {
   motion::RowMatrix::ConstRowXpr dq(int t) const { return dq_.row(Clamp(t)); }
   Eigen::Vector3d anchor_pos(int t) const { return anchor_pos_.row(Clamp(t)).transpose(); }
   Eigen::Quaterniond anchor_quat(int t) const;
+  // Turns the reference's anchor poses by `yaw` (rad) about the world z axis through the origin:
+  // the deploy aligns the reference's heading with the robot's at the start of a stream.
+  void RotateYaw(double yaw);
 
  private:
   motion::RowMatrix q_, dq_, anchor_pos_, anchor_quat_;
 };
 
+// The robot's side of the observation: what a scene holds, or what the real robot's LowState
+// gives (IMU and encoders; then the anchor's position and the base's linear velocity are unknown
+// and only kNoStateEstimation can be built).
+struct RobotSnapshot {
+  Eigen::Vector3d anchor_pos = Eigen::Vector3d::Zero();             // world
+  Eigen::Quaterniond anchor_quat = Eigen::Quaterniond::Identity();  // world
+  Eigen::Vector3d base_lin_vel = Eigen::Vector3d::Zero();           // pelvis, in its own frame
+  Eigen::Vector3d base_ang_vel = Eigen::Vector3d::Zero();           // pelvis, in its own frame
+  sim::JointVector q = sim::JointVector::Zero(), dq = sim::JointVector::Zero();
+  bool has_box = false;  // the box pose (kHorizon's object term; zeros without)
+  Eigen::Vector3d box_pos = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond box_quat = Eigen::Quaterniond::Identity();
+};
+RobotSnapshot Snapshot(const sim::Scene& scene);
+
 // Writes the observation of `set` for control step `frame` (the reference frame the command
 // targets) into `out` (ObservationSize(set) values). `last_action` is the policy's previous
-// output (zeros after Reset).
+// output (zeros after Reset); joint positions are observed relative to `default_q`.
+void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int frame,
+                      const RobotSnapshot& robot, const sim::JointVector& default_q,
+                      std::span<const float> last_action, std::span<float> out);
+// The same from a scene (its joint table's default pose).
 void BuildObservation(ObservationSet set, const ReferenceTrack& reference, int frame,
                       const sim::Scene& scene, std::span<const float> last_action,
                       std::span<float> out);
