@@ -23,6 +23,7 @@
 #include "dart/policy/mlp_policy.h"
 #include "dart/policy_export/onnx_export.h"
 #include "dart/policy_train/dagger.h"
+#include "dart/policy_train/ppo.h"
 #include "dart/robot/robot_model.h"
 #include "dart/sim/scene.h"
 #include "dart/tasks/task_registry.h"
@@ -33,89 +34,165 @@ namespace {
 
 namespace fs = std::filesystem;
 
+struct TrainArgs {
+  std::string clips, task = "auto", output, config, ppo_config, resume, stage = "dagger";
+  std::vector<std::string> overrides;
+  int rounds = 0, iterations = 0;
+};
+
+// The clips of --clips, each with its task (--task, or its metadata's) and scene.
+std::vector<policy_train::TrainingClip> TrainingClips(const TrainArgs& a) {
+  std::map<std::string, std::shared_ptr<const tasks::Task>> tasks_by_name;
+  std::vector<policy_train::TrainingClip> clips;
+  std::map<std::string, int> per_task;
+  for (const fs::path& f : ClipFiles(a.clips)) {
+    policy_train::TrainingClip c;
+    c.name = f.filename().string();
+    c.clip = motion::ReadClip(f);
+    const std::string name = ClipTask(a.task, c.clip);
+    try {
+      auto& t = tasks_by_name[name];
+      if (!t) t = tasks::LoadTask(name);
+      c.task = t;
+    } catch (const Error& e) {
+      Fail("{}: {}", f.string(), e.what());
+    }
+    c.scene = tracking::TaskSceneOptions(*c.task, c.clip);
+    ++per_task[name];
+    clips.push_back(std::move(c));
+  }
+  std::string counts;
+  for (const auto& [name, n] : per_task) {
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, name);
+  }
+  fmt::print("dart tracker train: {} clip(s) ({})\n", clips.size(), counts);
+  return clips;
+}
+
+// A stage's options file with the --set overrides meant for it: "ppo.KEY=V" for PPO, the rest
+// for DAgger (with --stage ppo alone a bare KEY=V goes to PPO too).
+Config StageConfig(const TrainArgs& a, const std::string& stage) {
+  const std::string& file = stage == "ppo" ? a.ppo_config : a.config;
+  Config cfg = Config::Load(file.empty() ? ConfigPath("policy/" + stage + ".yaml").string() : file);
+  for (const std::string& o : a.overrides) {
+    const bool for_ppo = o.rfind("ppo.", 0) == 0;
+    if (stage == "ppo" && for_ppo) cfg.ApplyOverride(o.substr(4));
+    if (stage == "ppo" && !for_ppo && a.stage == "ppo") cfg.ApplyOverride(o);
+    if (stage == "dagger" && !for_ppo && a.stage != "ppo") cfg.ApplyOverride(o);
+  }
+  return cfg;
+}
+
+void RunDaggerStage(const TrainArgs& a, policy::MlpPolicy& policy,
+                    const std::vector<policy_train::TrainingClip>& clips,
+                    const policy_train::DaggerOptions& options, bool append) {
+  fmt::print("dagger: {} round(s) of {} episodes, observation {} ({}), teacher {}\n",
+             options.rounds, options.episodes, policy::ToString(policy.observation_set()),
+             policy.observation_size(), options.teacher);
+  const fs::path log = fs::path(a.output).replace_extension(".csv");
+  std::ofstream csv(log, append ? std::ios::app : std::ios::trunc);
+  if (!append) csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s\n";
+  policy_train::TrainDagger(
+      policy, clips, options, [&](const policy_train::DaggerRound& r, const policy::MlpPolicy& p) {
+        p.Save(a.output);
+        csv << fmt::format("{},{:.4f},{},{:.6f},{},{},{:.3f},{:.2f}\n", r.round, r.beta, r.samples,
+                           r.loss, r.episodes, r.to_end, r.mean_tracked_s, r.wall_s)
+            << std::flush;
+        fmt::print(
+            "round {:>3}: beta {:.3f}, {} samples, loss {:.4f}, {}/{} episodes to the end, "
+            "{:.2f} s tracked on average, {:.1f} s\n",
+            r.round, r.beta, r.samples, r.loss, r.to_end, r.episodes, r.mean_tracked_s, r.wall_s);
+        std::fflush(stdout);
+      });
+  fmt::print("wrote {} and {}\n", a.output, log.string());
+}
+
+void RunPpoStage(const TrainArgs& a, policy::MlpPolicy& policy,
+                 const std::vector<policy_train::TrainingClip>& clips,
+                 const policy_train::PpoOptions& options) {
+  // The critic and the action noise beside the checkpoint: a resumed run continues with them.
+  const fs::path state = fs::path(a.output).replace_extension(".ppo.pt");
+  const fs::path log = fs::path(a.output).replace_extension(".ppo.csv");
+  const bool append = !a.resume.empty() && fs::exists(state) && fs::exists(log);
+  fmt::print(
+      "ppo: {} iteration(s) of {} envs x {} steps (the critic alone for the first {}), "
+      "critic {} inputs, state {}{}\n",
+      options.iterations, options.envs, options.steps, options.critic_pretrain_iterations,
+      policy_train::CriticObservationSize(), state.string(), fs::exists(state) ? " (resumed)" : "");
+  std::ofstream csv(log, append ? std::ios::app : std::ios::trunc);
+  if (!append) {
+    csv << "iteration,critic_only,mean_reward,mean_return,mean_episode_s,episodes,falls,"
+           "value_loss,surrogate,entropy,kl,lr,std,physics_s,network_s,update_s,wall_s\n";
+  }
+  policy_train::TrainPpo(
+      policy, clips, options, state,
+      [&](const policy_train::PpoIteration& r, const policy::MlpPolicy& p) {
+        p.Save(a.output);
+        csv << fmt::format(
+                   "{},{},{:.6f},{:.5f},{:.3f},{},{},{:.6f},{:.6f},{:.4f},{:.6f},{:.2e},{:.4f},"
+                   "{:.3f},{:.3f},{:.3f},{:.3f}\n",
+                   r.iteration, r.critic_only ? 1 : 0, r.mean_reward, r.mean_return,
+                   r.mean_episode_s, r.episodes, r.falls, r.value_loss, r.surrogate, r.entropy,
+                   r.kl, r.lr, r.std, r.physics_s, r.network_s, r.update_s, r.wall_s)
+            << std::flush;
+        fmt::print(
+            "iteration {:>4}{}: reward/step {:.4f}, return {:.3f} over {} episodes ({} falls, "
+            "{:.2f} s), value loss {:.4f}, std {:.3f}; physics {:.1f} s, networks {:.1f} s, "
+            "update {:.1f} s\n",
+            r.iteration, r.critic_only ? " (critic)" : "", r.mean_reward, r.mean_return, r.episodes,
+            r.falls, r.mean_episode_s, r.value_loss, r.std, r.physics_s, r.network_s, r.update_s);
+        std::fflush(stdout);
+      });
+  fmt::print("wrote {}, {} and {}\n", a.output, state.string(), log.string());
+}
+
 void AddTrain(CLI::App& group) {
-  struct Args {
-    std::string clips, task = "auto", output, config, resume, stage = "dagger";
-    std::vector<std::string> overrides;
-    int rounds = 0;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<TrainArgs>();
   CLI::App* cmd = group.add_subcommand(
-      "train", "Train the tracking policy on clips (stage dagger: DAgger from wbc)");
+      "train",
+      "Train the tracking policy on clips: dagger (from wbc), ppo (fine-tuning), or both in turn");
   cmd->add_option("--clips", a->clips, "Folder of .npz/.csv clips (or one clip)")->required();
   cmd->add_option("--task", a->task,
                   "Task of every clip (its box in the scene, its tracker options for the "
                   "teacher); auto: each clip's own (its metadata 'task'; none when it has none)")
       ->capture_default_str();
-  cmd->add_option("-o,--output", a->output, "Policy checkpoint to write (.npz), after every round")
+  cmd->add_option("-o,--output", a->output,
+                  "Policy checkpoint to write (.npz), after every round or iteration")
       ->required();
-  cmd->add_option("--config", a->config, "Training options (default configs/policy/dagger.yaml)");
-  cmd->add_option("--set", a->overrides, "Override a key, e.g. --set episodes=32")->take_all();
+  cmd->add_option("--config", a->config, "DAgger options (default configs/policy/dagger.yaml)");
+  cmd->add_option("--ppo-config", a->ppo_config, "PPO options (default configs/policy/ppo.yaml)");
+  cmd->add_option("--set", a->overrides,
+                  "Override a key, e.g. --set episodes=32 (DAgger), --set ppo.envs=32 (PPO)")
+      ->take_all();
   cmd->add_option("--rounds", a->rounds, "DAgger rounds (overrides the config's)")
       ->check(Between(1, 100000));
+  cmd->add_option("--iterations", a->iterations, "PPO iterations (overrides the config's)")
+      ->check(Between(1, 10000000));
   cmd->add_option("--resume", a->resume, "Continue from this policy checkpoint")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--stage", a->stage, "Training stage: dagger (ppo comes later)")
-      ->check(CLI::IsMember({"dagger"}))
+  cmd->add_option("--stage", a->stage, "dagger, ppo (needs --resume: a policy to fine-tune), both")
+      ->check(CLI::IsMember({"dagger", "ppo", "both"}))
       ->capture_default_str();
   cmd->callback([a] {
-    Config cfg =
-        Config::Load(a->config.empty() ? ConfigPath("policy/dagger.yaml").string() : a->config);
-    for (const auto& o : a->overrides) cfg.ApplyOverride(o);
-    policy_train::DaggerOptions options = policy_train::DaggerOptions::FromConfig(cfg);
-    if (a->rounds > 0) options.rounds = a->rounds;
-    std::map<std::string, std::shared_ptr<const tasks::Task>> tasks_by_name;
-    auto task_named = [&](const std::string& name) {
-      auto& t = tasks_by_name[name];
-      if (!t) t = tasks::LoadTask(name);
-      return t;
-    };
-    std::vector<policy_train::TrainingClip> clips;
-    std::map<std::string, int> per_task;
-    for (const fs::path& f : ClipFiles(a->clips)) {
-      policy_train::TrainingClip c;
-      c.name = f.filename().string();
-      c.clip = motion::ReadClip(f);
-      const std::string name = ClipTask(a->task, c.clip);
-      try {
-        c.task = task_named(name);
-      } catch (const Error& e) {
-        Fail("{}: {}", f.string(), e.what());
-      }
-      c.scene = tracking::TaskSceneOptions(*c.task, c.clip);
-      ++per_task[name];
-      clips.push_back(std::move(c));
+    if (a->stage == "ppo" && a->resume.empty()) {
+      Fail("--stage ppo fine-tunes a policy: give it with --resume (or use --stage both)");
     }
+    // Every option is read (and checked) before any work.
+    const bool dagger = a->stage != "ppo", ppo = a->stage != "dagger";
+    policy_train::DaggerOptions dagger_options =
+        policy_train::DaggerOptions::FromConfig(StageConfig(*a, "dagger"));
+    if (a->rounds > 0) dagger_options.rounds = a->rounds;
+    policy_train::PpoOptions ppo_options;
+    if (ppo) ppo_options = policy_train::PpoOptions::FromConfig(StageConfig(*a, "ppo"));
+    if (a->iterations > 0) ppo_options.iterations = a->iterations;
+    const std::vector<policy_train::TrainingClip> clips = TrainingClips(*a);
     policy::MlpPolicy policy =
         a->resume.empty()
-            ? policy::MlpPolicy::Init(options.observation, options.hidden,
-                                      sim::Scene(clips.front().scene).joints(), options.seed)
+            ? policy::MlpPolicy::Init(dagger_options.observation, dagger_options.hidden,
+                                      sim::Scene(clips.front().scene).joints(), dagger_options.seed)
             : policy::MlpPolicy::Load(a->resume);
-    std::string counts;
-    for (const auto& [name, n] : per_task)
-      counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, name);
-    fmt::print(
-        "dart tracker train: {} clip(s) ({}), {} round(s) of {} episodes, observation {} ({}), "
-        "teacher {}\n",
-        clips.size(), counts, options.rounds, options.episodes,
-        policy::ToString(policy.observation_set()), policy.observation_size(), options.teacher);
-    const fs::path log = fs::path(a->output).replace_extension(".csv");
-    std::ofstream csv(log, a->resume.empty() ? std::ios::trunc : std::ios::app);
-    if (a->resume.empty()) csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s\n";
-    policy_train::TrainDagger(
-        policy, clips, options,
-        [&](const policy_train::DaggerRound& r, const policy::MlpPolicy& p) {
-          p.Save(a->output);
-          csv << fmt::format("{},{:.4f},{},{:.6f},{},{},{:.3f},{:.2f}\n", r.round, r.beta,
-                             r.samples, r.loss, r.episodes, r.to_end, r.mean_tracked_s, r.wall_s)
-              << std::flush;
-          fmt::print(
-              "round {:>3}: beta {:.3f}, {} samples, loss {:.4f}, {}/{} episodes to the end, "
-              "{:.2f} s tracked on average, {:.1f} s\n",
-              r.round, r.beta, r.samples, r.loss, r.to_end, r.episodes, r.mean_tracked_s, r.wall_s);
-          std::fflush(stdout);
-        });
-    fmt::print("wrote {} and {}\n", a->output, log.string());
+    if (dagger) RunDaggerStage(*a, policy, clips, dagger_options, !a->resume.empty());
+    if (ppo) RunPpoStage(*a, policy, clips, ppo_options);
   });
 }
 

@@ -13,6 +13,7 @@
 #include <random>
 #include <thread>
 
+#include "actor_net.h"
 #include "dart/core/error.h"
 #include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/rollout.h"
@@ -70,43 +71,6 @@ class DaggerTracker : public tracking::Tracker {
   double clip_;
   std::vector<float>& obs_;
   std::vector<float>& labels_;
-};
-
-// The actor in libtorch, initialised from and copied back into the Eigen policy.
-struct ActorNet : nn::Module {
-  explicit ActorNet(const policy::MlpPolicy& p) {
-    for (size_t l = 0; l < p.layers().size(); ++l) {
-      const auto& layer = p.layers()[l];
-      auto linear = register_module(fmt::format("l{}", l),
-                                    nn::Linear(static_cast<int64_t>(layer.weight.cols()),
-                                               static_cast<int64_t>(layer.weight.rows())));
-      torch::NoGradGuard guard;
-      linear->weight.copy_(torch::from_blob(const_cast<float*>(layer.weight.data()),
-                                            {layer.weight.rows(), layer.weight.cols()},
-                                            torch::kFloat32));
-      linear->bias.copy_(torch::from_blob(const_cast<float*>(layer.bias.data()),
-                                          {layer.bias.size()}, torch::kFloat32));
-      linears.push_back(linear);
-    }
-  }
-  torch::Tensor forward(torch::Tensor x) {
-    for (size_t l = 0; l < linears.size(); ++l) {
-      x = linears[l]->forward(x);
-      if (l + 1 < linears.size()) x = torch::elu(x);
-    }
-    return x;
-  }
-  void CopyTo(policy::MlpPolicy& p) const {
-    torch::NoGradGuard guard;
-    for (size_t l = 0; l < linears.size(); ++l) {
-      auto& layer = p.layers()[l];
-      const torch::Tensor w = linears[l]->weight.contiguous();
-      const torch::Tensor b = linears[l]->bias.contiguous();
-      std::copy_n(w.data_ptr<float>(), layer.weight.size(), layer.weight.data());
-      std::copy_n(b.data_ptr<float>(), layer.bias.size(), layer.bias.data());
-    }
-  }
-  std::vector<nn::Linear> linears;
 };
 
 struct EpisodeResult {

@@ -21,6 +21,7 @@
 #include "dart/sim/fall_detector.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/test_support/shared_data.h"
+#include "dart/test_support/standing_student.h"
 #include "dart/test_support/test_domain.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
@@ -145,18 +146,8 @@ TEST(DeployToSim, APolicyHoldsTheRobotWherePdAtItsGainsFalls) {
   constexpr double kSeconds = 6.0;
   // The standing reference with its root (the deploy's StandingClip has joints only).
   const motion::Clip stand = tracking::testing::StandingClip(200);
-  const sim::Scene scene;
-  policy::MlpPolicy student = policy::MlpPolicy::Init(policy::ObservationSet::kNoStateEstimation,
-                                                      {128, 128}, scene.joints(), 1);
-  policy_train::DaggerOptions o;
-  o.rounds = 6;
-  o.episodes = 4;
-  o.max_episode_frames = 150;
-  o.epochs = 20;
-  o.hidden = {128, 128};
-  o.threads = 1;
-  o.seed = 1;
-  policy_train::TrainDagger(student, {{"stand", stand, {}, nullptr}}, o);
+  const policy::MlpPolicy student =
+      test_support::StandingStudent({{"stand", stand, {}, nullptr}}, /*rounds=*/6);
 
   DeployConfig config = SimConfig();
   config.phases.soft_start_s = 0.2;

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "dart/core/error.h"
+#include "dart/test_support/standing_student.h"
 #include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/rollout.h"
 #include "dart/tracking/tracker.h"
@@ -73,14 +74,7 @@ TEST(Dagger, AStudentOfWbcStandsWhereAFreshNetworkFalls) {
   zero.layers().back().bias.setZero();
   const double zero_s = TrackedSeconds(zero, stand), fresh_s = TrackedSeconds(fresh, stand);
 
-  DaggerOptions o;
-  o.rounds = 5;
-  o.episodes = 4;
-  o.max_episode_frames = 150;
-  o.epochs = 20;
-  o.hidden = {128, 128};
-  o.threads = 1;
-  o.seed = 1;
+  const DaggerOptions o = test_support::StandingDaggerOptions(5);
   std::vector<TrainingClip> clips = {{"stand", stand, {}, nullptr}};
   const std::vector<DaggerRound> rows = TrainDagger(fresh, clips, o);
   ASSERT_EQ(rows.size(), 5u);
