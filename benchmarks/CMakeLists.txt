@@ -32,3 +32,9 @@ add_dependencies(pool_bench dart)
 # The deploy's 500 Hz loop: wake-up latency p50 / p99 / max (docs/benchmarks.md).
 add_executable(deploy_bench deploy_bench.cc)
 target_link_libraries(deploy_bench PRIVATE dart::deploy dart::robot benchmark::benchmark dart_warnings)
+
+# The tracking policy's training throughput (PPO, DAgger) at 1 and 2 threads.
+add_executable(policy_train_bench policy_train_bench.cc)
+target_link_libraries(policy_train_bench PRIVATE dart::policy_train dart::policy dart::tracking
+                                                 dart::seeds dart::motion dart::tasks
+                                                 benchmark::benchmark dart_warnings)
