@@ -62,7 +62,7 @@ Eigen::Quaterniond PolicyStreamer::AnchorQuat(const RobotState& state) {
   for (int i = 0; i < 4; ++i) data_->qpos[free_qpos_ + 3 + i] = state.quat[static_cast<size_t>(i)];
   for (size_t j = 0; j < joint_qpos_.size(); ++j) data_->qpos[joint_qpos_[j]] = state.q[j];
   mj_kinematics(model_, data_);
-  const double* q = data_->xquat + 4 * torso_;
+  const double* q = data_->xquat + static_cast<ptrdiff_t>(4) * torso_;
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 

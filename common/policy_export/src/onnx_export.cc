@@ -30,6 +30,7 @@ std::string Csv(const std::vector<std::string>& values) {
 }
 std::string Csv(const sim::JointVector& v) {
   std::vector<std::string> out;
+  out.reserve(kJoints);
   for (int j = 0; j < kJoints; ++j) out.push_back(fmt::format("{:.9g}", v[j]));
   return Csv(out);
 }
@@ -144,7 +145,9 @@ void AddReference(const motion::Clip& clip, const mjModel* model, GraphBuilder& 
                                           : motion::RowMatrix::Zero(1, kJoints);
   auto per_frame = [&](const motion::RowMatrix& m, int width_per_body, bool by_body) {
     std::vector<float> out;
-    out.reserve(static_cast<size_t>(frames) * (by_body ? bodies * width_per_body : m.cols()));
+    const Eigen::Index width =
+        by_body ? static_cast<Eigen::Index>(bodies) * width_per_body : m.cols();
+    out.reserve(static_cast<size_t>(frames) * static_cast<size_t>(width));
     for (int t = 0; t < frames; ++t) {
       if (!by_body) {
         for (Eigen::Index c = 0; c < m.cols(); ++c) out.push_back(static_cast<float>(m(t, c)));
