@@ -150,7 +150,7 @@ class Learner {
                     torch::Tensor& logp, torch::Tensor& value) {
     torch::NoGradGuard g;
     const torch::Tensor mu = actor_.forward(ActorInput(obs.data(), n));
-    const torch::Tensor a = mu + log_std_.exp() * torch::randn_like(mu);
+    torch::Tensor a = mu + log_std_.exp() * torch::randn_like(mu);
     logp = LogProb(a, mu);
     value = critic_.forward(CriticInput(critic_obs.data(), n));
     return a;

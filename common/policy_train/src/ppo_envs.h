@@ -161,7 +161,7 @@ class VecEnvs {
       if (e.scene->has_box()) {
         const int b = e.scene->ids().box_body, g = e.scene->ids().box_geom;
         e.base_box_mass = e.scene->model()->body_mass[b];
-        e.base_box_friction = e.scene->model()->geom_friction[3 * g];
+        e.base_box_friction = e.scene->model()->geom_friction[static_cast<ptrdiff_t>(3) * g];
       }
     }
     e.clip = &c;
@@ -188,8 +188,8 @@ class VecEnvs {
       const double scale = draw(options_.box_mass_scale_min, options_.box_mass_scale_max);
       const double ratio = e.base_box_mass * scale / m->body_mass[b];
       m->body_mass[b] *= ratio;
-      for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= ratio;
-      m->geom_friction[3 * g] = e.base_box_friction * draw(options_.box_friction_scale_min,
+      for (int k = 0; k < 3; ++k) m->body_inertia[static_cast<ptrdiff_t>(3) * b + k] *= ratio;
+      m->geom_friction[static_cast<ptrdiff_t>(3) * g] = e.base_box_friction * draw(options_.box_friction_scale_min,
                                                            options_.box_friction_scale_max);
     }
     if (options_.foot_friction_max <= 0) return;  // the model's own
@@ -197,7 +197,7 @@ class VecEnvs {
     for (int g = 0; g < m->ngeom; ++g) {
       const sim::GeomRole r = e.scene->role(g);
       if (r == sim::GeomRole::kLeftFoot || r == sim::GeomRole::kRightFoot) {
-        m->geom_friction[3 * g] = foot;
+        m->geom_friction[static_cast<ptrdiff_t>(3) * g] = foot;
       }
     }
   }
@@ -213,7 +213,7 @@ class VecEnvs {
                              e.last_action, e.obs);
     // Privileged: BeyondMimic's 160, then the bodies in the anchor frame, the box, foot forces.
     const int n = policy::ObservationSize(policy::ObservationSet::kBeyondMimic);
-    e.critic_obs.resize(static_cast<size_t>(n + kCriticExtra));
+    e.critic_obs.resize(static_cast<size_t>(n) + kCriticExtra);
     policy::BuildObservation(policy::ObservationSet::kBeyondMimic, e.clip->track, target, robot,
                              default_q, e.last_action, std::span<float>(e.critic_obs.data(), n));
     const Eigen::Matrix3d to_anchor = robot.anchor_quat.toRotationMatrix().transpose();
@@ -294,11 +294,11 @@ class VecEnvs {
         ori += std::pow(QuatAngle(k.BodyQuat(t, rb), s.BodyQuat(sb)), 2);
         // MuJoCo's cvel: angular then linear, at the subtree CoM, in the world frame; the
         // reference's FK velocities are the bodies' frames': a fair proxy for tracking.
-        const mjtNum* cv = d->cvel + 6 * sb;
+        const mjtNum* cv = d->cvel + static_cast<ptrdiff_t>(6) * sb;
         const Eigen::Vector3d w(cv[0], cv[1], cv[2]), v(cv[3], cv[4], cv[5]);
-        lin += (Eigen::Vector3d(k.body_lin_vel_w.block<1, 3>(t, 3 * rb).transpose()) - v)
+        lin += (Eigen::Vector3d(k.body_lin_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - v)
                    .squaredNorm();
-        ang += (Eigen::Vector3d(k.body_ang_vel_w.block<1, 3>(t, 3 * rb).transpose()) - w)
+        ang += (Eigen::Vector3d(k.body_ang_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - w)
                    .squaredNorm();
       }
       r += gauss(pos / kBodies, 0.3) + gauss(ori / kBodies, 0.4) + gauss(lin / kBodies, 1.0) +
