@@ -194,7 +194,9 @@ std::vector<DaggerRound> TrainDagger(policy::MlpPolicy& policy,
                                      const DaggerOptions& options, const DaggerObserver& observer) {
   if (clips.empty()) Fail("dagger: no training clips");
   torch::manual_seed(options.seed);
-  at::set_num_threads(std::max(1, options.threads));
+  // The networks on one thread: with more, libgomp's spinning workers took the cores the physics
+  // workers need (policy_train_bench: 2 threads ran at 0.5x of 1 before).
+  at::set_num_threads(1);
   const int n_obs = policy.observation_size();
   std::vector<float> data_obs, data_labels;  // the aggregated dataset, row-major
   ActorNet net(policy);

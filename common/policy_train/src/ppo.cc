@@ -363,7 +363,9 @@ std::vector<PpoIteration> TrainPpo(policy::MlpPolicy& policy,
                                    const PpoObserver& observer) {
   if (clips.empty()) Fail("ppo: no training clips");
   torch::manual_seed(options.seed);
-  at::set_num_threads(std::max(1, options.threads));
+  // The networks on one thread: with more, libgomp's spinning workers took the cores the physics
+  // workers need (policy_train_bench: 2 threads ran at 0.5x of 1 before).
+  at::set_num_threads(1);
   VecEnvs envs(policy, clips, options);
   const int n_obs = policy.observation_size(), n_critic = CriticObservationSize();
   Learner learner(policy, options);
