@@ -1,5 +1,6 @@
 #include "dart/core/blas_check.h"
 
+#include <dlfcn.h>
 #include <link.h>
 
 #include <filesystem>
@@ -38,8 +39,8 @@ BlasInfo DetectBlas() {
     }
   }
   if (!info.loaded) {
-    for (const char* candidate : {"/usr/lib/x86_64-linux-gnu/libblas.so.3",
-                                  "/usr/lib/aarch64-linux-gnu/libblas.so.3"}) {
+    for (const char* candidate :
+         {"/usr/lib/x86_64-linux-gnu/libblas.so.3", "/usr/lib/aarch64-linux-gnu/libblas.so.3"}) {
       if (fs::exists(candidate)) {
         info.path = Resolve(candidate);
         info.openblas = info.path.find("openblas") != std::string::npos;
@@ -62,6 +63,17 @@ bool WarnIfSlowBlas() {
     return false;
   }();
   return ok;
+}
+
+int SetBlasThreads(int threads) {
+  using Set = void (*)(int);
+  using Get = int (*)();
+  const auto set = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  const auto get = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (!set || !get) return 0;
+  const int before = get();
+  set(threads);
+  return before;
 }
 
 }  // namespace dart

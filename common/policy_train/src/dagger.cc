@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "actor_net.h"
+#include "dart/core/blas_check.h"
 #include "dart/core/error.h"
 #include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/rollout.h"
@@ -194,9 +195,11 @@ std::vector<DaggerRound> TrainDagger(policy::MlpPolicy& policy,
                                      const DaggerOptions& options, const DaggerObserver& observer) {
   if (clips.empty()) Fail("dagger: no training clips");
   torch::manual_seed(options.seed);
-  // The networks on one thread: with more, libgomp's spinning workers took the cores the physics
-  // workers need (policy_train_bench: 2 threads ran at 0.5x of 1 before).
+  // The networks on one thread, libtorch's and OpenBLAS's: with more, their spinning workers took
+  // the cores the physics workers need (policy_train_bench: PPO at 2 threads ran at 0.5x of 1
+  // with both, 1.0x with libtorch's alone, DAgger 0.87x).
   at::set_num_threads(1);
+  const ScopedBlasThreads one_blas_thread(1);
   const int n_obs = policy.observation_size();
   std::vector<float> data_obs, data_labels;  // the aggregated dataset, row-major
   ActorNet net(policy);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "actor_net.h"
+#include "dart/core/blas_check.h"
 #include "dart/core/error.h"
 #include "ppo_envs.h"
 
@@ -363,9 +364,11 @@ std::vector<PpoIteration> TrainPpo(policy::MlpPolicy& policy,
                                    const PpoObserver& observer) {
   if (clips.empty()) Fail("ppo: no training clips");
   torch::manual_seed(options.seed);
-  // The networks on one thread: with more, libgomp's spinning workers took the cores the physics
-  // workers need (policy_train_bench: 2 threads ran at 0.5x of 1 before).
+  // The networks on one thread, libtorch's and OpenBLAS's: with more, their spinning workers took
+  // the cores the physics workers need (policy_train_bench: PPO at 2 threads ran at 0.5x of 1
+  // with both, 1.0x with libtorch's alone, DAgger 0.87x).
   at::set_num_threads(1);
+  const ScopedBlasThreads one_blas_thread(1);
   VecEnvs envs(policy, clips, options);
   const int n_obs = policy.observation_size(), n_critic = CriticObservationSize();
   Learner learner(policy, options);

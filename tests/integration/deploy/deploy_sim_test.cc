@@ -177,9 +177,9 @@ TEST(DeployToSim, APolicyHoldsTheRobotWherePdAtItsGainsFalls) {
             << lowest(with_policy) << " m, faulted " << with_policy.deploy.faulted << "; PD lowest "
             << lowest(with_pd) << " m, faulted " << with_pd.deploy.faulted << " (from " << z0
             << " m)\n";
-  // Measured on this machine: 10 runs of 11 held the whole stream (300 steps at 50 Hz, no fault,
-  // lowest pelvis 0.7386 m from 0.7585 m); one (the clean-clone CI run) fell after 187 steps
-  // (3.7 s) with the ankle past its soft limit: the student (6 small rounds) is marginal against
+  // Measured on this machine: 13 runs of 15 held the whole stream (300 steps at 50 Hz, no fault,
+  // lowest pelvis 0.7386 m from 0.7585 m); two (one a clean-clone CI run) fell after 187 and 199
+  // steps (3.7-4.0 s) with the ankle past its soft limit: the student (6 small rounds) is marginal against
   // the bridge's timing (LowState age, LowCmd apply latency; it never saw either in training).
   // So the bars: at least 3 s of policy steps before any fault, and a whole stream that stays up.
   EXPECT_GE(streamer->steps(), 150) << FaultReason(with_policy.deploy);

@@ -113,7 +113,8 @@ TEST(Ppo, FineTuningKeepsADistilledStudentStanding) {
               before.total, before.tracked_s, after.total, after.tracked_s);
   EXPECT_FALSE(before.fell);
   EXPECT_FALSE(after.fell) << "fine-tuning wrecked the student";
-  // Measured: 11.1340 -> 11.1287 (2.23 s of the 3.98 s clip from 8 starts, each to the end).
+  // Measured: 11.1340 -> 11.1287 (libtorch on one thread), 11.1387 (and OpenBLAS on one): 2.23 s
+  // of the 3.98 s clip from 8 starts, each to the end.
   EXPECT_GT(after.total, 0.9 * before.total);
 }
 
