@@ -121,4 +121,14 @@ JointLimits G1JointLimits(const mjModel* model) {
   return limits;
 }
 
+Clip ModelBodies(const mjModel* model, const Clip& clip) {
+  Clip out;
+  out.fps = clip.fps;
+  out.root_pos = clip.root_pos;
+  out.root_quat = clip.root_quat;
+  out.joint_pos = clip.joint_pos;
+  ComputeForwardKinematics(model, out);
+  return out;
+}
+
 }  // namespace dart::motion

@@ -98,12 +98,7 @@ ReferenceTrack::ReferenceTrack(const motion::Clip& clip, const mjModel* model) {
   // The anchor by forward kinematics on the scene's own model, never the clip's stored bodies:
   // an imported clip's bodies may come from another model (the shared demo's torso sits ~1 cm
   // from ours), and the robot's anchor is measured in this model.
-  motion::Clip kinematic;
-  kinematic.fps = clip.fps;
-  kinematic.root_pos = clip.root_pos;
-  kinematic.root_quat = clip.root_quat;
-  kinematic.joint_pos = clip.joint_pos;
-  motion::ComputeForwardKinematics(model, kinematic);
+  const motion::Clip kinematic = motion::ModelBodies(model, clip);
   const int b = kinematic.BodyIndex(kAnchorBody);
   if (b < 0) Fail("policy: the model has no body '{}'", kAnchorBody);
   const int n = clip.frames();

@@ -126,12 +126,7 @@ void AddActor(const policy::MlpPolicy& p, GraphBuilder& b) {
 
 // The reference at time_step: per-frame constants gathered by the clamped step.
 void AddReference(const motion::Clip& clip, const mjModel* model, GraphBuilder& b) {
-  motion::Clip kinematic;
-  kinematic.fps = clip.fps;
-  kinematic.root_pos = clip.root_pos;
-  kinematic.root_quat = clip.root_quat;
-  kinematic.joint_pos = clip.joint_pos;
-  motion::ComputeForwardKinematics(model, kinematic);
+  const motion::Clip kinematic = motion::ModelBodies(model, clip);
   const int frames = clip.frames();
   const auto& names = robot::TrackedBodyNames();
   const int bodies = static_cast<int>(names.size());

@@ -285,7 +285,8 @@ Batch Collect(VecEnvs& envs, Learner& learner, const PpoOptions& o, int n_obs, i
   b.dones = torch::zeros({T, n});
   for (Env& e : envs.envs()) e.ended.clear();
   std::vector<float> o_now(static_cast<size_t>(n) * n_obs),
-      c_now(static_cast<size_t>(n) * n_critic);
+      c_now(static_cast<size_t>(n) * n_critic), r_now(static_cast<size_t>(n)),
+      d_now(static_cast<size_t>(n));
   for (int t = 0; t <= T; ++t) {
     auto p0 = Clock::now();
     envs.Observe();
@@ -314,15 +315,20 @@ Batch Collect(VecEnvs& envs, Learner& learner, const PpoOptions& o, int n_obs, i
     p0 = Clock::now();
     envs.Act(a.data_ptr<float>());
     row.physics_s += Seconds(p0, Clock::now());
+    // One row of rewards and dones per step (not a tensor write per env).
+    const torch::Tensor v = value.contiguous();
+    const float* v_data = v.data_ptr<float>();
     for (int i = 0; i < n; ++i) {
       const Env& e = envs.envs()[static_cast<size_t>(i)];
       float r = e.reward;
       // Time-outs bootstrap: gamma V(s) stands for the value after the cut (rsl_rl).
-      if (e.timeout) r += static_cast<float>(o.gamma) * value[i].item<float>();
-      b.rewards[t][i] = r;
-      b.dones[t][i] = (e.terminal || e.timeout) ? 1.0f : 0.0f;
+      if (e.timeout) r += static_cast<float>(o.gamma) * v_data[i];
+      r_now[static_cast<size_t>(i)] = r;
+      d_now[static_cast<size_t>(i)] = (e.terminal || e.timeout) ? 1.0f : 0.0f;
       row.mean_reward += e.reward;
     }
+    b.rewards[t] = torch::from_blob(r_now.data(), {n});
+    b.dones[t] = torch::from_blob(d_now.data(), {n});
   }
   row.mean_reward /= static_cast<double>(T) * n;
   double ret = 0, len = 0;

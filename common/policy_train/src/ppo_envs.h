@@ -122,11 +122,7 @@ class VecEnvs {
     p.source = &c;
     const sim::Scene scene(c.scene);
     p.track = policy::ReferenceTrack(c.clip, scene);
-    p.kinematic.fps = c.clip.fps;
-    p.kinematic.root_pos = c.clip.root_pos;
-    p.kinematic.root_quat = c.clip.root_quat;
-    p.kinematic.joint_pos = c.clip.joint_pos;
-    motion::ComputeForwardKinematics(scene.model(), p.kinematic);
+    p.kinematic = motion::ModelBodies(scene.model(), c.clip);
     for (auto name : robot::TrackedBodyNames()) {
       const int b = p.kinematic.BodyIndex(std::string(name));
       if (b < 0) Fail("ppo: {}: no body '{}' in the model", c.name, name);
@@ -189,8 +185,9 @@ class VecEnvs {
       const double ratio = e.base_box_mass * scale / m->body_mass[b];
       m->body_mass[b] *= ratio;
       for (int k = 0; k < 3; ++k) m->body_inertia[static_cast<ptrdiff_t>(3) * b + k] *= ratio;
-      m->geom_friction[static_cast<ptrdiff_t>(3) * g] = e.base_box_friction * draw(options_.box_friction_scale_min,
-                                                           options_.box_friction_scale_max);
+      m->geom_friction[static_cast<ptrdiff_t>(3) * g] =
+          e.base_box_friction *
+          draw(options_.box_friction_scale_min, options_.box_friction_scale_max);
     }
     if (options_.foot_friction_max <= 0) return;  // the model's own
     const double foot = draw(options_.foot_friction_min, options_.foot_friction_max);
@@ -296,10 +293,12 @@ class VecEnvs {
         // reference's FK velocities are the bodies' frames': a fair proxy for tracking.
         const mjtNum* cv = d->cvel + static_cast<ptrdiff_t>(6) * sb;
         const Eigen::Vector3d w(cv[0], cv[1], cv[2]), v(cv[3], cv[4], cv[5]);
-        lin += (Eigen::Vector3d(k.body_lin_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - v)
-                   .squaredNorm();
-        ang += (Eigen::Vector3d(k.body_ang_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - w)
-                   .squaredNorm();
+        lin +=
+            (Eigen::Vector3d(k.body_lin_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - v)
+                .squaredNorm();
+        ang +=
+            (Eigen::Vector3d(k.body_ang_vel_w.block<1, 3>(t, Eigen::Index{3} * rb).transpose()) - w)
+                .squaredNorm();
       }
       r += gauss(pos / kBodies, 0.3) + gauss(ori / kBodies, 0.4) + gauss(lin / kBodies, 1.0) +
            gauss(ang / kBodies, 3.14);

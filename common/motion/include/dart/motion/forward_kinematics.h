@@ -44,6 +44,11 @@ class FramePoser {
 // of the 29 G1 joints.
 void ComputeForwardKinematics(const mjModel* model, Clip& clip);
 
+// A clip of `clip`'s frame rate, root and joints only, with the bodies of `model` by forward
+// kinematics: the body states as *this* model places them, never a file's stored bodies (an
+// imported clip's may come from another model; the shared demo's torso sits ~1 cm from ours).
+Clip ModelBodies(const mjModel* model, const Clip& clip);
+
 // Lower/upper limits of the 29 G1 joints in kG1JointNames order from jnt_range; +-inf where the
 // model leaves a joint unlimited. Throws if a joint is missing.
 struct JointLimits {
