@@ -36,9 +36,10 @@ inline double QuatAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b
 }
 
 // A training clip prepared once: its reference track (anchor by FK), the bodies' reference
-// states, the expected hand-box contacts per frame.
+// states, the expected hand-box contacts per frame. It keeps its own copy of the clip: a caller's
+// vector may be a temporary (EvaluateReturn's was, and a pointer into it outlived it).
 struct PreparedClip {
-  const TrainingClip* source = nullptr;
+  TrainingClip source;
   policy::ReferenceTrack track;
   motion::Clip kinematic;                           // body states by FK on the scene's model
   std::vector<int> bodies;                          // BeyondMimic's 14 in `kinematic`
@@ -119,7 +120,7 @@ class VecEnvs {
 
   void Prepare(const TrainingClip& c) {
     PreparedClip p;
-    p.source = &c;
+    p.source = c;
     const sim::Scene scene(c.scene);
     p.track = policy::ReferenceTrack(c.clip, scene);
     p.kinematic = motion::ModelBodies(scene.model(), c.clip);
@@ -150,7 +151,7 @@ class VecEnvs {
     const PreparedClip& c =
         clips_[std::uniform_int_distribution<size_t>(0, clips_.size() - 1)(e.rng)];
     if (!e.scene || e.clip != &c) {
-      e.scene = std::make_unique<sim::Scene>(c.source->scene);
+      e.scene = std::make_unique<sim::Scene>(c.source.scene);
       e.body_ids.clear();
       for (auto name : robot::TrackedBodyNames())
         e.body_ids.push_back(e.scene->BodyId(std::string(name)));
@@ -161,7 +162,7 @@ class VecEnvs {
       }
     }
     e.clip = &c;
-    const int frames = c.source->clip.frames();
+    const int frames = c.source.clip.frames();
     e.start = fixed_start_ >= 0
                   ? fixed_start_
                   : std::uniform_int_distribution<int>(0, std::max(0, frames - 2))(e.rng);
@@ -170,7 +171,7 @@ class VecEnvs {
     e.ret = 0;
     e.last_action.fill(0);
     Randomise(e);
-    e.scene->SetState(c.source->clip, e.start);
+    e.scene->SetState(c.source.clip, e.start);
     e.next_push = options_.push_interval_s;
   }
 
@@ -312,8 +313,8 @@ class VecEnvs {
         beyond += std::max(0.0, jt.lower + 0.02 - q[j]) + std::max(0.0, q[j] - (jt.upper - 0.02));
       }
       r -= 10.0 * beyond;
-      if (s.has_box() && c.source->clip.has_object()) {
-        r += gauss((c.source->clip.ObjectPos(t) - s.BodyPos(s.ids().box_body)).squaredNorm(), 0.3);
+      if (s.has_box() && c.source.clip.has_object()) {
+        r += gauss((c.source.clip.ObjectPos(t) - s.BodyPos(s.ids().box_body)).squaredNorm(), 0.3);
         const auto& want = c.hands_expected[static_cast<size_t>(t)];
         const int expected = want[0] + want[1];
         if (expected > 0) {
@@ -327,7 +328,7 @@ class VecEnvs {
     e.reward = static_cast<float>(r);
     e.ret += r;
     e.last_action = a;
-    const bool end_of_clip = e.frame >= c.source->clip.frames() - 1;
+    const bool end_of_clip = e.frame >= c.source.clip.frames() - 1;
     e.timeout = !e.terminal && (end_of_clip || e.length >= options_.max_episode_frames);
     if (e.terminal || e.timeout) {
       e.ended.push_back({e.ret, e.length * s.control_dt(), e.terminal ? 1.0 : 0.0});
