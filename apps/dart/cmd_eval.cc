@@ -1,6 +1,7 @@
-// dart eval CLIP --task T --tracker NAME [-o rollout.npz] [--json]: tracks a reference in MuJoCo
-// with one tracker, scores it with the fitness product (every term reported) and reports the
-// goal the rollout reached.
+// dart eval CLIP [--task T] --tracker NAME [-o rollout.npz] [--json]: tracks a reference in MuJoCo
+// (in its task's scene: --task auto, the default, takes the clip's metadata task) with one tracker,
+// scores it with the fitness product (every term reported) and reports the goal the rollout
+// reached.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -25,7 +26,7 @@ namespace dart::cli {
 namespace {
 
 struct EvalArgs {
-  std::string clip, task = "none", tracker = "wbc", output, fitness_config, tracker_config;
+  std::string clip, task = "auto", tracker = "wbc", output, fitness_config, tracker_config;
   std::vector<double> box_size;
   std::optional<double> box_mass, box_friction;
   int start_frame = 0, max_frames = 0;

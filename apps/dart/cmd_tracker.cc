@@ -91,17 +91,23 @@ void RunDaggerStage(const TrainArgs& a, policy::MlpPolicy& policy,
              policy.observation_size(), options.teacher);
   const fs::path log = fs::path(a.output).replace_extension(".csv");
   std::ofstream csv(log, append ? std::ios::app : std::ios::trunc);
-  if (!append) csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s\n";
+  if (!append) {
+    csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s,start_concentration\n";
+  }
   policy_train::TrainDagger(
       policy, clips, options, [&](const policy_train::DaggerRound& r, const policy::MlpPolicy& p) {
         p.Save(a.output);
-        csv << fmt::format("{},{:.4f},{},{:.6f},{},{},{:.3f},{:.2f}\n", r.round, r.beta, r.samples,
-                           r.loss, r.episodes, r.to_end, r.mean_tracked_s, r.wall_s)
+        csv << fmt::format("{},{:.4f},{},{:.6f},{},{},{:.3f},{:.2f},{:.3f}\n", r.round, r.beta,
+                           r.samples, r.loss, r.episodes, r.to_end, r.mean_tracked_s, r.wall_s,
+                           r.start_concentration)
             << std::flush;
         fmt::print(
             "round {:>3}: beta {:.3f}, {} samples, loss {:.4f}, {}/{} episodes to the end, "
-            "{:.2f} s tracked on average, {:.1f} s\n",
-            r.round, r.beta, r.samples, r.loss, r.to_end, r.episodes, r.mean_tracked_s, r.wall_s);
+            "{:.2f} s tracked on average, {:.1f} s{}\n",
+            r.round, r.beta, r.samples, r.loss, r.to_end, r.episodes, r.mean_tracked_s, r.wall_s,
+            options.start.adaptive
+                ? fmt::format("; starts x{:.1f} where it fell", r.start_concentration)
+                : "");
         std::fflush(stdout);
       });
   fmt::print("wrote {} and {}\n", a.output, log.string());
@@ -122,7 +128,8 @@ void RunPpoStage(const TrainArgs& a, policy::MlpPolicy& policy,
   std::ofstream csv(log, append ? std::ios::app : std::ios::trunc);
   if (!append) {
     csv << "iteration,critic_only,mean_reward,mean_return,mean_episode_s,episodes,falls,"
-           "value_loss,surrogate,entropy,kl,lr,std,physics_s,network_s,update_s,wall_s\n";
+           "value_loss,surrogate,entropy,kl,lr,std,physics_s,network_s,update_s,wall_s,"
+           "start_concentration\n";
   }
   policy_train::TrainPpo(
       policy, clips, options, state,
@@ -130,10 +137,11 @@ void RunPpoStage(const TrainArgs& a, policy::MlpPolicy& policy,
         p.Save(a.output);
         csv << fmt::format(
                    "{},{},{:.6f},{:.5f},{:.3f},{},{},{:.6f},{:.6f},{:.4f},{:.6f},{:.2e},{:.4f},"
-                   "{:.3f},{:.3f},{:.3f},{:.3f}\n",
+                   "{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n",
                    r.iteration, r.critic_only ? 1 : 0, r.mean_reward, r.mean_return,
                    r.mean_episode_s, r.episodes, r.falls, r.value_loss, r.surrogate, r.entropy,
-                   r.kl, r.lr, r.std, r.physics_s, r.network_s, r.update_s, r.wall_s)
+                   r.kl, r.lr, r.std, r.physics_s, r.network_s, r.update_s, r.wall_s,
+                   r.start_concentration)
             << std::flush;
         fmt::print(
             "iteration {:>4}{}: reward/step {:.4f}, return {:.3f} over {} episodes ({} falls, "

@@ -17,3 +17,7 @@ teacher: wbc
 teacher_config: ""            # YAML of the teacher's options ("" = its defaults)
 threads: 2                    # episode workers (and torch threads)
 seed: 1
+start_sampling: uniform       # adaptive: BeyondMimic's, more starts in the 1 s bins where it fell
+adaptive_alpha: 0.2           # the EMA's weight of each round's falls (a step per round)
+adaptive_uniform_ratio: 0.1   # the uniform share of the start weights
+adaptive_bin_frames: 50       # frames per bin

@@ -29,3 +29,7 @@ push_interval_s: 0.0          # > 0: a random pelvis velocity change this often
 push_velocity: 0.5            # m/s, its largest horizontal component
 threads: 2                    # physics workers (and torch threads)
 seed: 1
+start_sampling: uniform       # adaptive: BeyondMimic's, more starts in the 1 s bins where it fell
+adaptive_alpha: 0.001         # the EMA's weight of each control step's falls (BeyondMimic's)
+adaptive_uniform_ratio: 0.1   # the uniform share of the start weights
+adaptive_bin_frames: 50       # frames per bin

@@ -83,7 +83,8 @@ struct EpisodeResult {
 // Runs one round's episodes on `threads` workers.
 std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
                                        const std::vector<TrainingClip>& clips,
-                                       const DaggerOptions& options, double beta, uint64_t seed) {
+                                       const DaggerOptions& options, double beta, uint64_t seed,
+                                       StartSampler& starts) {
   std::vector<EpisodeResult> results(static_cast<size_t>(options.episodes));
   std::atomic<int> next{0};
   std::mutex error_mutex;
@@ -108,11 +109,10 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
     tracking::PolicyTracker student(policy);
     for (int i = next++; i < options.episodes; i = next++) {
       std::mt19937_64 rng(seed * 1000003ULL + static_cast<uint64_t>(i));
-      const TrainingClip& c =
-          clips[std::uniform_int_distribution<size_t>(0, clips.size() - 1)(rng)];
-      const int last_start = std::max(0, c.clip.frames() - 2);
+      const EpisodeStart start = starts.Sample(rng);
+      const TrainingClip& c = clips[static_cast<size_t>(start.clip)];
       tracking::RolloutOptions ro;
-      ro.start_frame = std::uniform_int_distribution<int>(0, last_start)(rng);
+      ro.start_frame = start.frame;
       ro.max_frames = options.max_episode_frames;
       EpisodeResult& r = results[static_cast<size_t>(i)];
       // Per episode: the whole episode is the teacher's (beta 1) or the student's (beta 0).
@@ -127,6 +127,8 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
         const tracking::RolloutResult out = tracking::RunRollout(scene, dagger, c.clip, ro);
         r.completed = out.completed;
         r.tracked_s = out.tracked_duration;
+        // A fall (not the episode's length running out) counts where it happened.
+        if (out.fell) starts.RecordFailure(start.clip, out.start_frame + out.frames - 1);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_mutex);
         error = fmt::format("{}: {}", c.name, e.what());
@@ -174,6 +176,7 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   o.threads = static_cast<int>(s.GetInt("threads", o.threads, Range::Between(1, 1024)));
   o.seed = static_cast<uint64_t>(
       s.GetInt("seed", static_cast<int64_t>(o.seed), Range::Between(0, 1e15)));
+  o.start = StartSamplingOptions::FromConfig(s, o.start.alpha);
   s.CheckNoUnknownKeys();
   return o;
 }
@@ -206,6 +209,9 @@ std::vector<DaggerRound> TrainDagger(policy::MlpPolicy& policy,
   torch::optim::Adam optim(net.parameters(), torch::optim::AdamOptions(options.lr));
   std::vector<DaggerRound> rows;
   const int first_round = static_cast<int>(policy.iterations);
+  std::vector<int> frames;
+  for (const TrainingClip& c : clips) frames.push_back(std::max(2, c.clip.frames()));
+  StartSampler starts(frames, options.start);
   for (int k = 0; k < options.rounds; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     DaggerRound row;
@@ -213,7 +219,9 @@ std::vector<DaggerRound> TrainDagger(policy::MlpPolicy& policy,
     row.beta = std::pow(options.beta_decay, row.round);
     const std::vector<EpisodeResult> episodes =
         RunEpisodes(policy, clips, options, row.beta,
-                    options.seed * 7919ULL + static_cast<uint64_t>(row.round));
+                    options.seed * 7919ULL + static_cast<uint64_t>(row.round), starts);
+    starts.Step();
+    row.start_concentration = starts.Concentration();
     std::vector<float> new_obs;
     double tracked = 0;
     for (const EpisodeResult& e : episodes) {

@@ -87,6 +87,7 @@ PpoOptions PpoOptions::FromConfig(const Config& s) {
   i("threads", o.threads, 1, 1024);
   o.seed = static_cast<uint64_t>(
       s.GetInt("seed", static_cast<int64_t>(o.seed), Range::Between(0, 1e15)));
+  o.start = StartSamplingOptions::FromConfig(s, o.start.alpha);
   s.CheckNoUnknownKeys();
   return o;
 }
@@ -331,6 +332,7 @@ Batch Collect(VecEnvs& envs, Learner& learner, const PpoOptions& o, int n_obs, i
     b.dones[t] = torch::from_blob(d_now.data(), {n});
   }
   row.mean_reward /= static_cast<double>(T) * n;
+  row.start_concentration = envs.starts().Concentration();
   double ret = 0, len = 0;
   for (const Env& e : envs.envs()) {
     for (const auto& x : e.ended) {

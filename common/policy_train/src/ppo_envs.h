@@ -21,6 +21,7 @@
 #include "dart/policy/mlp_policy.h"
 #include "dart/policy/observation.h"
 #include "dart/policy_train/ppo.h"
+#include "dart/policy_train/start_sampler.h"
 #include "dart/robot/robot_model.h"
 #include "dart/sim/fall_detector.h"
 #include "dart/tasks/contact_pairs.h"
@@ -72,6 +73,9 @@ class VecEnvs {
           const PpoOptions& options, int fixed_start = -1)
       : policy_(policy), options_(options), fall_(), fixed_start_(fixed_start) {
     for (const TrainingClip& c : clips) Prepare(c);
+    std::vector<int> frames;
+    for (const TrainingClip& c : clips) frames.push_back(std::max(2, c.clip.frames()));
+    starts_ = std::make_unique<StartSampler>(frames, options.start);
     envs_.resize(static_cast<size_t>(options.envs));
     for (size_t i = 0; i < envs_.size(); ++i) {
       envs_[i].rng.seed(options.seed * 1000003ULL + i);
@@ -80,6 +84,7 @@ class VecEnvs {
   }
 
   std::vector<Env>& envs() { return envs_; }
+  const StartSampler& starts() const { return *starts_; }
   const PpoOptions& options() const { return options_; }
 
   // Builds both observations of every env (parallel).
@@ -93,6 +98,7 @@ class VecEnvs {
       const size_t i = static_cast<size_t>(&e - envs_.data());
       StepEnv(e, actions + i * kJoints);
     });
+    starts_->Step();
   }
 
  private:
@@ -148,8 +154,13 @@ class VecEnvs {
   }
 
   void Reset(Env& e) {
-    const PreparedClip& c =
-        clips_[std::uniform_int_distribution<size_t>(0, clips_.size() - 1)(e.rng)];
+    // A fixed start (an evaluation) on a drawn clip, else the sampler's clip and frame.
+    const EpisodeStart drawn =
+        fixed_start_ >= 0 ? EpisodeStart{static_cast<int>(std::uniform_int_distribution<size_t>(
+                                             0, clips_.size() - 1)(e.rng)),
+                                         fixed_start_}
+                          : starts_->Sample(e.rng);
+    const PreparedClip& c = clips_[static_cast<size_t>(drawn.clip)];
     if (!e.scene || e.clip != &c) {
       e.scene = std::make_unique<sim::Scene>(c.source.scene);
       e.body_ids.clear();
@@ -162,10 +173,7 @@ class VecEnvs {
       }
     }
     e.clip = &c;
-    const int frames = c.source.clip.frames();
-    e.start = fixed_start_ >= 0
-                  ? fixed_start_
-                  : std::uniform_int_distribution<int>(0, std::max(0, frames - 2))(e.rng);
+    e.start = drawn.frame;
     e.frame = e.start;
     e.length = 0;
     e.ret = 0;
@@ -330,6 +338,7 @@ class VecEnvs {
     e.last_action = a;
     const bool end_of_clip = e.frame >= c.source.clip.frames() - 1;
     e.timeout = !e.terminal && (end_of_clip || e.length >= options_.max_episode_frames);
+    if (e.terminal) starts_->RecordFailure(static_cast<int>(&c - clips_.data()), e.frame);
     if (e.terminal || e.timeout) {
       e.ended.push_back({e.ret, e.length * s.control_dt(), e.terminal ? 1.0 : 0.0});
       Reset(e);
@@ -341,6 +350,7 @@ class VecEnvs {
   sim::FallDetector fall_;
   int fixed_start_ = -1;
   std::vector<PreparedClip> clips_;
+  std::unique_ptr<StartSampler> starts_;
   std::vector<Env> envs_;
 };
 

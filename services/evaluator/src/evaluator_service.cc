@@ -1,14 +1,32 @@
 #include "dart/evaluator/evaluator_service.h"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/dds/topics.h"
 #include "dart/evaluator/job_evaluation.h"
+#include "dart/policy/mlp_policy.h"
+#include "dart/wire/model_message.h"
 
 namespace dart::evaluator {
+namespace {
+
+// A service id or run name as one path component.
+std::string SafeName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  }
+  return out;
+}
+
+}  // namespace
 
 EvaluatorService::EvaluatorService(dds::ServiceOptions service, EvaluatorOptions options)
     : Service(std::move(service)), options_(std::move(options)) {
@@ -16,6 +34,11 @@ EvaluatorService::EvaluatorService(dds::ServiceOptions service, EvaluatorOptions
                  ? options_.workers
                  : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (workers_ > 1024) Fail("evaluator {}: {} workers is too many (at most 1024)", id(), workers_);
+  if (options_.work_dir.empty()) {
+    own_work_dir_ = true;
+    options_.work_dir = std::filesystem::temp_directory_path() /
+                        fmt::format("dart-evaluator-{}-{}", getpid(), SafeName(id()));
+  }
 }
 
 EvaluatorService::~EvaluatorService() { Shutdown(); }
@@ -44,6 +67,61 @@ void EvaluatorService::OnActivate() {
   };
   jobs_ = std::make_unique<dds::Subscriber<dart::msg::EvalJobPubSubType>>(
       participant_ptr(), dds::topics::kEvalJobs, dds::TopicClass::kWork, cb);
+  dds::Subscriber<dart::msg::ModelUpdatePubSubType>::Callbacks mcb;
+  mcb.on_sample = [this](const dart::msg::ModelUpdate& m, const dds::fdds::SampleInfo&) {
+    OnModel(m);
+  };
+  models_ = std::make_unique<dds::Subscriber<dart::msg::ModelUpdatePubSubType>>(
+      participant_ptr(), dds::topics::kModels, dds::TopicClass::kModels, mcb);
+}
+
+void EvaluatorService::OnModel(const dart::msg::ModelUpdate& update) {
+  if (update.kind() != dart::msg::ModelKind::MODEL_TRACKER || update.version() == 0 ||
+      !update.error().empty() || update.format() != "dart-policy") {
+    return;
+  }
+  const std::pair<std::string, uint32_t> key{update.run_name(), update.version()};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (policies_.count(key) > 0) return;
+  }
+  try {
+    const std::filesystem::path file = options_.work_dir / SafeName(update.run_name()) /
+                                       fmt::format("policy_v{}.npz", update.version());
+    wire::WriteVerifiedModel(update, file);
+    policy::MlpPolicy::Load(file);  // a policy this dart reads, before a job names it
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      policies_[key] = file;
+    }
+    Count("models_loaded");
+    SetMessage(fmt::format("policy version {} of run {} ({} bytes, sha256 {})", update.version(),
+                           update.run_name(), update.bytes().size(),
+                           update.sha256().to_string().substr(0, 12)));
+    spdlog::info("evaluator {}: policy version {} of run {} ({} bytes)", id(), update.version(),
+                 update.run_name(), update.bytes().size());
+  } catch (const std::exception& e) {
+    spdlog::error("evaluator {}: policy update {} rejected: {}", id(), update.version(), e.what());
+    SetMessage(fmt::format("policy update {} rejected: {}", update.version(), e.what()));
+  }
+  cv_.notify_all();
+}
+
+TrackerModel EvaluatorService::ModelFor(const dart::msg::EvalJob& job) {
+  TrackerModel m;
+  if (job.tracker() != "policy" || job.tracker_version() == 0) return m;
+  const std::pair<std::string, uint32_t> key{job.run_name(), job.tracker_version()};
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool have = cv_.wait_for(lock, std::chrono::duration<double>(options_.model_wait_s),
+                                 [&] { return stop_ || policies_.count(key) > 0; });
+  if (have && policies_.count(key) > 0) {
+    m.checkpoint = policies_.at(key).string();
+  } else {
+    m.error =
+        fmt::format("policy version {} of run {} did not arrive on dart/models within {:.0f} s",
+                    job.tracker_version(), job.run_name(), options_.model_wait_s);
+  }
+  return m;
 }
 
 void EvaluatorService::OnJob(const dart::msg::EvalJob& job) {
@@ -78,7 +156,7 @@ void EvaluatorService::Work(int index) {
       UpdateSlots();
     }
     const auto start = std::chrono::steady_clock::now();
-    const dart::msg::EvalResult result = evaluator->Evaluate(job, id());
+    const dart::msg::EvalResult result = evaluator->Evaluate(job, id(), ModelFor(job));
     const auto busy_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                              std::chrono::steady_clock::now() - start)
                              .count();
@@ -105,6 +183,7 @@ void EvaluatorService::Work(int index) {
 
 void EvaluatorService::OnDeactivate() {
   jobs_.reset();
+  models_.reset();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -118,6 +197,10 @@ void EvaluatorService::OnDeactivate() {
 void EvaluatorService::OnShutdown() {
   if (!threads_.empty()) OnDeactivate();
   results_.reset();
+  if (own_work_dir_) {
+    std::error_code ec;
+    std::filesystem::remove_all(options_.work_dir, ec);
+  }
 }
 
 }  // namespace dart::evaluator

@@ -25,6 +25,16 @@ fitness::FitnessOptions FitnessOptionsFrom(const std::string& path) {
                                                     : path);
 }
 
+// A YAML double-quoted scalar.
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 robot::RobotModel RobotFrom(const std::string& path) {
   return path.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(path);
 }
@@ -41,7 +51,8 @@ const tasks::Task& JobEvaluator::Task(const std::string& name) {
 }
 
 dart::msg::EvalResult JobEvaluator::Evaluate(const dart::msg::EvalJob& job,
-                                             const std::string& worker_id) {
+                                             const std::string& worker_id,
+                                             const TrackerModel& model) {
   const auto start = std::chrono::steady_clock::now();
   archive::ResultRecord r;
   r.job_id = job.job_id();
@@ -60,6 +71,7 @@ dart::msg::EvalResult JobEvaluator::Evaluate(const dart::msg::EvalJob& job,
   bool candidate = false;
   const std::string what = "job " + r.job_id;
   try {
+    if (!model.error.empty()) Fail("{}", model.error);
     const tasks::Task& task = Task(r.task);
     if (job.clip().num_frames() == 0 && !job.clip().metadata_json().empty()) {
       // A candidate the generator could not make carries the reason instead of frames.
@@ -71,11 +83,12 @@ dart::msg::EvalResult JobEvaluator::Evaluate(const dart::msg::EvalJob& job,
     reference = wire::FromMessage(job.clip(), what + " clip");
     motion::ComputeForwardKinematics(robot_.model(), reference);
     r.clip_s = reference.duration();
-    const std::string config = job.tracker_config();
+    Config config = Config::Parse(job.tracker_config(), what + " tracker_config");
+    if (!model.checkpoint.empty()) config.ApplyOverride("checkpoint=" + Quoted(model.checkpoint));
     const auto tracker = tracking::MakeTracker(
         r.tracker, task,
-        config.empty() ? std::nullopt
-                       : std::optional<Config>(Config::Parse(config, what + " tracker_config")));
+        job.tracker_config().empty() && model.checkpoint.empty() ? std::nullopt
+                                                                 : std::optional<Config>(config));
     const tracking::EvalReport report =
         tracking::EvaluateReference(task, *tracker, reference, fitness_);
     archive::SetFitness(report.fitness, r);

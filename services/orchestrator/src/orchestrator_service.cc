@@ -129,14 +129,17 @@ void OrchestratorService::OnStatus(const dart::msg::ServiceStatus& s) {
 
 void OrchestratorService::OnCandidate(const dart::msg::EvalJob& candidate) {
   const std::string id = candidate.job_id().to_string();
+  uint32_t tracker_version = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (candidate_prefix_.empty() || id.rfind(candidate_prefix_ + "/", 0) != 0) return;
     if (!candidates_seen_.insert(id).second) return;
+    tracker_version = run_.tracker_version;
   }
   dart::msg::EvalJob job = candidate;
   job.run_name(options_.run_name);
   job.tracker(options_.tracker);
+  job.tracker_version(tracker_version);
   job.tracker_config(options_.tracker_config);
   job.tau_f(options_.tau_f);
   job.attempt(0);

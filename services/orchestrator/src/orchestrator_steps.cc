@@ -273,9 +273,12 @@ void OrchestratorService::Run() {
         step_start_ = SteadyClock::now();
       }
       if (run_.tracker_pending) {
-        Train(dart::msg::ModelKind::MODEL_TRACKER, false, 0, g, options_.iterations - 1);
+        // The next generation's jobs name the new policy (0: nothing trained, wbc).
+        const uint32_t v =
+            Train(dart::msg::ModelKind::MODEL_TRACKER, false, 0, g, options_.iterations - 1);
         {
           std::lock_guard<std::mutex> lock(mutex_);
+          if (v > 0) run_.tracker_version = v;
           run_.tracker_pending = false;
         }
         SaveProgress(Since(step_start_));

@@ -57,6 +57,16 @@ generator::GeneratorOptions ReadGenerator(const Config& g) {
   return generator::GeneratorOptions::FromConfig(file);
 }
 
+// The policy's retraining: its DAgger file (trainer.policy.config) with the overrides of
+// trainer.policy.set, and trainer.policy.rounds rounds per tracker step.
+policy_train::DaggerOptions ReadPolicyTraining(const Config& t) {
+  Config file = Config::Load(ConfigPath(t.GetString("config", "policy/dagger.yaml")).string());
+  if (t.Has("set")) ApplyOverrides(t.Section("set"), "", file);
+  policy_train::DaggerOptions o = policy_train::DaggerOptions::FromConfig(file);
+  o.rounds = static_cast<int>(t.GetInt("rounds", 2, Range::Between(1, 100000)));
+  return o;
+}
+
 }  // namespace
 
 const char* ToString(Feasibility f) {
@@ -123,7 +133,11 @@ PipelineOptions PipelineOptions::FromConfig(const Config& cfg) {
   }
   const Config trainer = cfg.Section("trainer", /*optional=*/true);
   o.max_per_bin = static_cast<int>(trainer.GetInt("max_per_bin", 4, Range::Between(1, 100000)));
+  o.policy_training = ReadPolicyTraining(trainer.Section("policy", /*optional=*/true));
   o.tracker_config = TrackerOptionsText(eval, "tracker_options", o.tracker);
+  if (o.tracker_config.empty()) {  // a tracker that needs options (policy: checkpoint) says so
+    tracking::MakeTracker(o.tracker, Config::Parse("", cfg.file() + " (eval.tracker_options)"));
+  }
   o.fitness_config = ConfigPath(eval.GetString("fitness", "fitness/default.yaml")).string();
   o.tau_f = fitness::FitnessOptions::Load(o.fitness_config).TauF(o.task);
   o.evaluators = static_cast<int>(eval.GetInt("evaluators", 1, Range::Between(1, 256)));

@@ -43,6 +43,8 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
          t.generator = o.generator;
          t.max_per_bin = o.max_per_bin;
          t.tracker = o.tracker;
+         t.tracker_config = o.tracker_config;
+         t.dagger = o.policy_training;
          return std::make_unique<trainer::TrainerService>(
              dds::ServiceOptions{.id = id, .kind = "trainer"}, t);
        }},

@@ -11,6 +11,7 @@ std::string RunState::ToJson() const {
                         {"seeded", seeded},
                         {"pretrained", pretrained},
                         {"generator_version", generator_version},
+                        {"tracker_version", tracker_version},
                         {"next_generation", next_generation},
                         {"next_iteration", next_iteration},
                         {"tracker_pending", tracker_pending},
@@ -29,6 +30,7 @@ RunState RunState::FromJson(const std::string& text) {
     s.seeded = j.at("seeded").get<bool>();
     s.pretrained = j.at("pretrained").get<bool>();
     s.generator_version = j.at("generator_version").get<uint32_t>();
+    s.tracker_version = j.value("tracker_version", 0u);  // absent in states before it
     s.next_generation = j.at("next_generation").get<int>();
     s.next_iteration = j.at("next_iteration").get<int>();
     s.tracker_pending = j.at("tracker_pending").get<bool>();

@@ -6,24 +6,32 @@
 #include <regex>
 
 #include "dart/archive/archive.h"
+#include "dart/core/config.h"
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/dds/topics.h"
 #include "dart/generator/generator.h"
 #include "dart/motion/features.h"
+#include "dart/policy/mlp_policy.h"
 #include "dart/report/run_report.h"
 #include "dart/robot/robot_model.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/tracking/evaluation.h"
 #include "dart/trainer/training_set.h"
 #include "dart/wire/model_message.h"
 
 namespace dart::trainer {
 namespace fs = std::filesystem;
 
-std::optional<std::pair<uint32_t, fs::path>> LatestCheckpoint(const fs::path& dir) {
+std::optional<std::pair<uint32_t, fs::path>> LatestCheckpoint(const fs::path& dir,
+                                                              const std::string& prefix,
+                                                              const std::string& ext) {
   std::optional<std::pair<uint32_t, fs::path>> best;
   if (!fs::is_directory(dir)) return best;
-  const std::regex name("generator_v([0-9]{1,9})\\.pt");
+  auto escaped = [](const std::string& text) {
+    return std::regex_replace(text, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
+  };
+  const std::regex name(escaped(prefix) + "_v([0-9]{1,9})" + escaped(ext));
   for (const auto& e : fs::directory_iterator(dir)) {
     std::smatch m;
     const std::string file = e.path().filename().string();
@@ -33,6 +41,19 @@ std::optional<std::pair<uint32_t, fs::path>> LatestCheckpoint(const fs::path& di
   }
   return best;
 }
+
+namespace {
+
+// The policy the run starts from: `checkpoint:` of its tracker options.
+fs::path InitialPolicy(const std::string& tracker_config) {
+  const Config c = Config::Parse(tracker_config, "eval.tracker_options");
+  if (tracker_config.empty() || !c.Has("checkpoint")) {
+    Fail("the policy tracker needs eval.tracker_options.checkpoint: the policy to start from");
+  }
+  return c.GetString("checkpoint");
+}
+
+}  // namespace
 
 TrainerService::TrainerService(dds::ServiceOptions service, TrainerOptions options)
     : Service(std::move(service)), options_(std::move(options)) {
@@ -46,8 +67,26 @@ void TrainerService::OnConfigure() {
   fs::create_directories(options_.run_dir / "checkpoints");
   models_ = std::make_unique<dds::Publisher<dart::msg::ModelUpdatePubSubType>>(
       participant_ptr(), dds::topics::kModels, dds::TopicClass::kModels);
-  // A restarted run: the latest checkpoint goes out again for generators that start later.
-  if (auto latest = LatestCheckpoint(options_.run_dir / "checkpoints")) {
+  RepublishLatest();
+}
+
+// A restarted run: the latest checkpoints go out again for generators and evaluators that start
+// later.
+void TrainerService::RepublishLatest() {
+  const fs::path dir = options_.run_dir / "checkpoints";
+  if (auto latest = LatestCheckpoint(dir, "policy", ".npz");
+      latest && options_.tracker == "policy") {
+    dart::msg::ModelUpdate u;
+    u.kind(dart::msg::ModelKind::MODEL_TRACKER);
+    u.version(latest->first);
+    u.format("dart-policy");
+    u.run_name(options_.run_name);
+    u.created_ns(dds::NowNs());
+    u.note("republished at start: " + latest->second.filename().string());
+    wire::SetModelBytes(latest->second, u);
+    Publish(u);
+  }
+  if (auto latest = LatestCheckpoint(dir)) {
     dart::msg::ModelUpdate u;
     u.kind(dart::msg::ModelKind::MODEL_GENERATOR);
     u.version(latest->first);
@@ -169,13 +208,57 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
 dart::msg::ModelUpdate TrainerService::TrainTracker(const dart::msg::TrainRequest& request) {
   dart::msg::ModelUpdate u;
   u.kind(dart::msg::ModelKind::MODEL_TRACKER);
-  u.version(0);
-  u.format("none");
+  if (options_.tracker != "policy") {
+    u.version(0);
+    u.format("none");
+    u.note(fmt::format(
+        "tracker training skipped (generation {}): the {} tracker has no trainable parameters",
+        request.generation(), options_.tracker));
+    Count("tracker_skipped");
+    spdlog::info("trainer {}: {}", id(), u.note());
+    return u;
+  }
+  const std::shared_ptr<const tasks::Task> task = tasks::LoadTask(request.task());
+  const archive::Archive archive = archive::Archive::Open(report::ArchivePath(options_.run_dir));
+  const TrainingSet set = SelectTrainingSet(archive, task->name(), options_.max_per_bin);
+  const fs::path dir = options_.run_dir / "checkpoints";
+  const auto latest = LatestCheckpoint(dir, "policy", ".npz");
+  const fs::path from = latest ? latest->second : InitialPolicy(options_.tracker_config);
+  policy::MlpPolicy policy = policy::MlpPolicy::Load(from);
+  const int64_t rounds_before = policy.iterations;
+  std::vector<policy_train::TrainingClip> clips;
+  for (size_t i = 0; i < set.clips.size(); ++i) {
+    policy_train::TrainingClip c;
+    c.name = fmt::format("elite {}", set.elite_ids[i]);
+    c.clip = set.clips[i];
+    c.scene = tracking::TaskSceneOptions(*task, c.clip);
+    c.task = task;
+    clips.push_back(std::move(c));
+  }
+  spdlog::info("trainer {}: retraining the policy ({}) on {} rollouts, {} DAgger rounds", id(),
+               from.filename().string(), clips.size(), options_.dagger.rounds);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<policy_train::DaggerRound> rows =
+      policy_train::TrainDagger(policy, clips, options_.dagger);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const uint32_t version = latest ? latest->first + 1 : 1;
+  const fs::path file = dir / fmt::format("policy_v{}.npz", version);
+  const fs::path part = dir / fmt::format("policy_v{}.part.npz", version);
+  policy.Save(part);
+  fs::rename(part, file);
+  u.version(version);
+  u.format("dart-policy");
+  const policy_train::DaggerRound& last = rows.back();
   u.note(fmt::format(
-      "tracker training skipped (generation {}): the {} tracker has no trainable parameters",
-      request.generation(), options_.tracker));
-  Count("tracker_skipped");
-  spdlog::info("trainer {}: {}", id(), u.note());
+      "{} DAgger rounds on {} rollouts of {} elites in {} bins, from {} ({} rounds before): "
+      "{}/{} episodes to the end in the last round, loss {:.4g}, {:.1f} s",
+      rows.size(), clips.size(), set.elites, set.bins, from.filename().string(), rounds_before,
+      last.to_end, last.episodes, last.loss, seconds));
+  wire::SetModelBytes(file, u);
+  Count("tracker_trainings");
+  SetMessage(fmt::format("policy version {}: {}", version, u.note()));
+  spdlog::info("trainer {}: policy version {}: {}", id(), version, u.note());
   return u;
 }
 

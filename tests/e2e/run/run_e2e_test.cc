@@ -2,7 +2,9 @@
 // domain, checked against the run's archive: every job issued is accounted for exactly once,
 // every elite passes the elite rule in its bin, coverage grows beyond the seeds', the report is
 // there. And the one-shot baseline (configs/pipeline/baseline_ci.yaml): trained once, its goals
-// drawn over the whole goal space.
+// drawn over the whole goal space. And the loop with the tracking policy as the evaluators'
+// tracker: retrained each generation (Algorithm 1, line 16), the next generation's jobs tracked
+// with the new version.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -156,6 +158,53 @@ TEST(DartRun, BaselineTrainsOnceAndDrawsOverTheWholeGoalSpace) {
   EXPECT_GE(zones["frontier"], 9);
   ASSERT_TRUE(fs::exists(run / "report" / "metrics.json"));
   PrintTableI("baseline (baseline_ci.yaml)", run, "kick");
+}
+
+// The user's path with the policy tracker: a student distilled from wbc on the kick seeds (`dart
+// seeds make`, `dart tracker train`, 10 rounds of 128/128: 24 s), then the ci loop for two
+// generations with it. The trainer's tracker step writes policy_v1 and policy_v2 (one DAgger round
+// each, warm started), the seeds and generation 0 are tracked with the student (version 0),
+// generation 1 with version 1. Measured: generation 1's 12 candidates 12 tracked to the end
+// (another student: 7 of 12), 16 elites (4 from seeds).
+TEST(DartRun, ThePolicyTrackerIsRetrainedEachGenerationAndTheJobsFollowIt) {
+  const fs::path dir = dart::test_support::MakeTempDir("run_e2e_policy");
+  const DartResult seeds =
+      dart::test_support::RunDart(DART_BIN, "seeds make --task kick -o seeds", dir);
+  ASSERT_EQ(seeds.code, 0) << seeds.out << seeds.err;
+  const DartResult train = dart::test_support::RunDart(
+      DART_BIN, "tracker train --clips seeds -o kick.npz --rounds 10 --set hidden=[128,128]", dir);
+  ASSERT_EQ(train.code, 0) << train.out << train.err;
+  const DartResult r = dart::test_support::RunDart(
+      DART_BIN,
+      "run -c " + std::string(DART_SOURCE_DIR) +
+          "/configs/pipeline/ci.yaml --no-progress --set run.dir=" + dir.string() +
+          " --set dds.domain=" + std::to_string(Domain()) +
+          " --set loop.generations=2 --set eval.tracker=policy --set "
+          "eval.tracker_options.checkpoint=" +
+          (dir / "kick.npz").string() + " --set trainer.policy.rounds=1",
+      dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const fs::path run = dir / "ci";
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "policy_v1.npz"));
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "policy_v2.npz"));
+  const dart::archive::Archive archive = dart::archive::Archive::Open(run / "archive.sqlite");
+  std::map<int, int> jobs, to_end;
+  for (const auto& result : archive.Results()) {
+    EXPECT_EQ(result.tracker, "policy") << result.job_id;
+    EXPECT_EQ(result.error, "") << result.job_id;
+    EXPECT_EQ(result.tracker_version, result.generation) << result.job_id;
+    ++jobs[result.generation];
+    to_end[result.generation] += !result.fell;
+  }
+  std::printf(
+      "policy loop: generation 0: %d of %d jobs tracked to the end, generation 1: %d of %d\n",
+      to_end[0], jobs[0], to_end[1], jobs[1]);
+  EXPECT_EQ(jobs[0], 16);  // 4 seeds + 2 x 6 candidates
+  EXPECT_EQ(jobs[1], 12);
+  EXPECT_GE(to_end[1], 1);
+  ExpectElitesPassTheRule(archive, "kick");
+  EXPECT_NE(ReadText(run / "logs" / "run.log").find("policy version 2 of run ci"),
+            std::string::npos);
 }
 
 // A typo in the pipeline config stops the job before it does anything, naming the key.

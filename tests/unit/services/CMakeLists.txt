@@ -6,7 +6,7 @@ dart_test(evaluator_test SOURCES evaluator_test.cc DEPS dart::service_evaluator 
 dart_test(archive_service_test SOURCES archive_service_test.cc
   DEPS dart::service_archive dart::wire TIMEOUT 120)
 dart_test(trainer_test SOURCES trainer_test.cc DEPS dart::service_trainer dart::service_generator
-  dart::report
+  dart::service_evaluator dart::policy dart::sim dart::report
   TIMEOUT 300)
 dart_test(orchestrator_test SOURCES orchestrator_test.cc DEPS dart::service_orchestrator
   TIMEOUT 120)

@@ -52,6 +52,16 @@ TEST(PipelineOptions, OverridesAndErrors) {
   ExpectError([&] { PipelineOptions::Load(ci, {"generator.set.model.widht=8"}); }, {"widht"});
   ExpectError([&] { PipelineOptions::Load(ci, {"run.name=a/b"}); }, {"run.name"});
   ExpectError([&] { PipelineOptions::Load(ci, {"dispatcher.max_attempts=0"}); }, {"max_attempts"});
+  // The policy's retraining: trainer.policy over configs/policy/dagger.yaml.
+  const PipelineOptions p =
+      PipelineOptions::Load(ci, {"trainer.policy.rounds=3", "trainer.policy.set.episodes=6"});
+  EXPECT_EQ(p.policy_training.rounds, 3);
+  EXPECT_EQ(p.policy_training.episodes, 6);
+  EXPECT_EQ(p.policy_training.hidden, (std::vector<int>{512, 256, 128}));  // the file's
+  EXPECT_EQ(o.policy_training.rounds, 2);
+  ExpectError([&] { PipelineOptions::Load(ci, {"trainer.policy.set.episode=6"}); }, {"episode"});
+  ExpectError([&] { PipelineOptions::Load(ci, {"trainer.policy.round=6"}); }, {"round"});
+  ExpectError([&] { PipelineOptions::Load(ci, {"eval.tracker=policy"}); }, {"checkpoint"});
   ExpectError([&] { PipelineOptions::Load(ci, {"seeds.authored=false"}); }, {"no seeds"});
   ExpectError(
       [&] {
@@ -80,6 +90,7 @@ TEST(RunState, RoundTripsThroughJson) {
   s.epoch = 3;
   s.seeded = s.pretrained = true;
   s.generator_version = 5;
+  s.tracker_version = 2;
   s.next_generation = 1;
   s.next_iteration = 2;
   s.tracker_pending = true;
@@ -89,6 +100,7 @@ TEST(RunState, RoundTripsThroughJson) {
   EXPECT_EQ(b.epoch, 3);
   EXPECT_TRUE(b.seeded && b.pretrained && b.tracker_pending);
   EXPECT_EQ(b.generator_version, 5u);
+  EXPECT_EQ(b.tracker_version, 2u);
   EXPECT_EQ(b.next_generation, 1);
   EXPECT_EQ(b.next_iteration, 2);
   EXPECT_EQ(b.completed_iterations, 4);
@@ -96,6 +108,10 @@ TEST(RunState, RoundTripsThroughJson) {
   EXPECT_FALSE(b.done);
   EXPECT_EQ(RunState::FromJson("").epoch, 0);
   ExpectError([] { RunState::FromJson(R"({"epoch": 1})"); }, {"stored pipeline state"});
+  // A state stored before the policy's versions: version 0, the configured checkpoint.
+  std::string old = s.ToJson();
+  old.replace(old.find(R"(,"tracker_version":2)"), 20, "");
+  EXPECT_EQ(RunState::FromJson(old).tracker_version, 0u);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // The trainer's training set (per-bin balancing) on a real archive, its checkpoint numbering,
 // and the trainer and generator services over real DDS: a TrainRequest answered by a
 // ModelUpdate whose bytes match their SHA-256, loaded by the generator service, which then
-// turns a GoalBatch into candidates on dart/eval/candidates.
+// turns a GoalBatch into candidates on dart/eval/candidates; the tracker step with the `policy`
+// tracker: DAgger warm started from the run's policy, published as a ModelUpdate that an
+// evaluator service takes and tracks the jobs naming that version with.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,9 +16,15 @@
 #include "dart/archive/task_settings.h"
 #include "dart/curriculum/curriculum_options.h"
 #include "dart/dds/topics.h"
+#include "dart/evaluator/evaluator_service.h"
+#include "dart/evaluator/job_evaluation.h"
 #include "dart/generator_service/generator_service.h"
+#include "dart/motion/clip_io.h"
+#include "dart/policy/mlp_policy.h"
 #include "dart/report/run_report.h"
+#include "dart/sim/scene.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/test_support/shared_data.h"
 #include "dart/test_support/synthetic_clip.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/test_support/test_domain.h"
@@ -99,6 +107,11 @@ TEST(Checkpoints, TheLatestIsTheHighestVersion) {
   ASSERT_TRUE(latest.has_value());
   EXPECT_EQ(latest->first, 12u);
   EXPECT_EQ(latest->second.filename(), "generator_v12.pt");
+  std::ofstream(dir / "policy_v4.npz") << "x";
+  std::ofstream(dir / "policy_v5.part.npz") << "x";
+  const auto policy = LatestCheckpoint(dir, "policy", ".npz");
+  ASSERT_TRUE(policy.has_value());
+  EXPECT_EQ(policy->first, 4u);
 }
 
 TEST(CandidateSeed, DependsOnTheIdAndTheSeedOnly) {
@@ -233,6 +246,147 @@ TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
   }
   EXPECT_EQ(ids,
             (std::set<std::string>{"tt/g0/i0/e1/c0000", "tt/g0/i0/e1/c0001", "tt/g0/i0/e1/c0002"}));
+}
+
+// Algorithm 1, line 16 with the policy tracker: the trainer runs DAgger from wbc on the archive's
+// rollouts, warm started from the run's policy, saves checkpoints/policy_v1.npz and publishes it;
+// an evaluator service receives it and tracks a job naming version 1 with it (the result equals
+// a direct evaluation with that file, not the one with the starting policy); a version that
+// never comes is an error result.
+TEST(TrainerAndEvaluator, ThePolicyIsRetrainedPublishedAndTrackedWith) {
+  const auto dir = test_support::MakeTempDir("trainer_policy");
+  FillArchive(dir, {{"a", 0.2, 1.0, 0.0}, {"b", 0.2, 0.5, -0.5}});
+  const fs::path start = dir / "start.npz";
+  policy::MlpPolicy::Init(policy::ObservationSet::kNoStateEstimation, {32, 32},
+                          sim::Scene().joints(), 1)
+      .Save(start);
+  TrainerOptions t;
+  t.run_dir = dir;
+  t.run_name = "tp";
+  t.tracker = "policy";
+  t.tracker_config = "checkpoint: " + start.string() + "\n";
+  t.dagger.rounds = 1;
+  t.dagger.episodes = 2;
+  t.dagger.max_episode_frames = 20;
+  t.dagger.epochs = 2;
+  t.dagger.batch = 32;
+  t.dagger.threads = 1;
+  TrainerService trainer({.id = "tp/trainer", .kind = "trainer"}, t);
+  trainer.Configure(dds::testing::LoopbackParticipant("trainer"));
+  trainer.Activate();
+  evaluator::EvaluatorOptions e;
+  e.workers = 1;
+  e.model_wait_s = 2;
+  evaluator::EvaluatorService eval({.id = "tp/evaluator-0", .kind = "evaluator"}, e);
+  eval.Configure(dds::testing::LoopbackParticipant("evaluator"));
+  eval.Activate();
+
+  auto side = dds::testing::LoopbackParticipant("orchestrator");
+  std::mutex mutex;
+  std::vector<dart::msg::ModelUpdate> updates;
+  std::vector<dart::msg::EvalResult> results;
+  dds::Subscriber<dart::msg::ModelUpdatePubSubType>::Callbacks mcb;
+  mcb.on_sample = [&](const dart::msg::ModelUpdate& u, const dds::fdds::SampleInfo&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    updates.push_back(u);
+  };
+  dds::Subscriber<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
+                                                           dds::TopicClass::kModels, mcb);
+  dds::Subscriber<dart::msg::EvalResultPubSubType>::Callbacks rcb;
+  rcb.on_sample = [&](const dart::msg::EvalResult& r, const dds::fdds::SampleInfo&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    results.push_back(r);
+  };
+  dds::Subscriber<dart::msg::EvalResultPubSubType> result_sub(side, dds::topics::kEvalResults,
+                                                              dds::TopicClass::kWork, rcb);
+  dds::Publisher<dart::msg::TrainRequestPubSubType> requests(side, dds::topics::kTrainRequests,
+                                                             dds::TopicClass::kGoals);
+  dds::Publisher<dart::msg::EvalJobPubSubType> jobs(side, dds::topics::kEvalJobs,
+                                                    dds::TopicClass::kWork);
+  ASSERT_TRUE(requests.WaitForReaders(1, seconds(10)));
+  ASSERT_TRUE(jobs.WaitForReaders(1, seconds(10)));
+  auto wait = [&](auto pred) {
+    for (int i = 0; i < 3000; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (pred()) return true;
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    return false;
+  };
+
+  dart::msg::TrainRequest r;
+  r.request_id(3);
+  r.run_name("tp");
+  r.task("pick_place");
+  r.kind(dart::msg::ModelKind::MODEL_TRACKER);
+  r.generation(0);
+  requests.Write(r);
+  ASSERT_TRUE(wait([&] { return !updates.empty(); }));
+  dart::msg::ModelUpdate u;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    u = updates.back();
+  }
+  ASSERT_EQ(u.error(), "");
+  EXPECT_EQ(u.kind(), dart::msg::ModelKind::MODEL_TRACKER);
+  EXPECT_EQ(u.version(), 1u);
+  EXPECT_EQ(u.format(), "dart-policy");
+  EXPECT_EQ(wire::Sha256Hex(u.bytes()), u.sha256().to_string());
+  const fs::path v1 = dir / "checkpoints" / "policy_v1.npz";
+  EXPECT_EQ(wire::ReadFileBytes(v1), u.bytes());
+  EXPECT_NE(u.note().find("1 DAgger rounds on 2 rollouts of 2 elites in 2 bins, from start.npz"),
+            std::string::npos)
+      << u.note();
+  const policy::MlpPolicy trained = policy::MlpPolicy::Load(v1);
+  EXPECT_EQ(trained.stage, "dagger");
+  EXPECT_EQ(trained.iterations, 1);
+  ASSERT_TRUE(wait([&] { return eval.Counter("models_loaded") == 1; }));
+
+  dart::msg::EvalJob job;
+  job.job_id("tp/g1/i0/e1/c0000");
+  job.worker_id("tp/evaluator-0");
+  job.run_name("tp");
+  job.task("pick_place");
+  job.tracker("policy");
+  job.tracker_config(t.tracker_config);
+  job.tracker_version(1);
+  job.tau_f(1e-3);
+  job.source(dart::msg::ClipSource::SOURCE_GENERATED);
+  job.clip(wire::ToMessage(motion::ReadClip(test_support::DemoNpz())));
+  jobs.Write(job);
+  dart::msg::EvalJob missing = job;
+  missing.job_id("tp/g1/i0/e1/c0001");
+  missing.tracker_version(2);
+  jobs.Write(missing);
+  ASSERT_TRUE(wait([&] { return results.size() >= 2; }));
+  std::map<std::string, dart::msg::EvalResult> by_id;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& m : results) by_id[m.job_id().to_string()] = m;
+  }
+  const dart::msg::EvalResult& got = by_id.at("tp/g1/i0/e1/c0000");
+  EXPECT_EQ(got.error(), "");
+  EXPECT_EQ(got.tracker_version(), 1u);
+  EXPECT_NE(by_id.at("tp/g1/i0/e1/c0001")
+                .error()
+                .find("policy version 2 of run tp did not arrive on dart/models within 2 s"),
+            std::string::npos)
+      << by_id.at("tp/g1/i0/e1/c0001").error();
+  evaluator::JobEvaluator direct("", "");
+  const dart::msg::EvalResult with_v1 = direct.Evaluate(
+      job, "direct", evaluator::TrackerModel{.checkpoint = v1.string(), .error = ""});
+  job.tracker_version(0);
+  const dart::msg::EvalResult with_start = direct.Evaluate(job, "direct");
+  std::printf("tracked %.2f s, fitness %.4g with version 1; %.2f s, %.4g with the start\n",
+              with_v1.tracked_duration_s(), with_v1.fitness(), with_start.tracked_duration_s(),
+              with_start.fitness());
+  EXPECT_EQ(got.tracked_duration_s(), with_v1.tracked_duration_s());
+  EXPECT_EQ(got.fitness(), with_v1.fitness());
+  EXPECT_NE(got.tracked_duration_s(), with_start.tracked_duration_s());
+  eval.Shutdown();
+  trainer.Shutdown();
 }
 
 }  // namespace

@@ -60,6 +60,8 @@ class Service {
   void PauseHeartbeat(bool paused) { heartbeat_paused_ = paused; }
   // Publishes the status now (also done on every state change).
   void PublishStatus();
+  // A counter of the status (0 when never counted).
+  uint64_t Counter(const std::string& counter) const;
 
  protected:
   virtual void OnConfigure() {}
@@ -72,7 +74,6 @@ class Service {
   // Slots and counters reported in the status.
   void SetSlots(uint32_t free_slots, uint32_t busy_slots);
   void Count(const std::string& counter, uint64_t delta = 1);
-  uint64_t Counter(const std::string& counter) const;
   void SetMessage(const std::string& message);
 
  private:

@@ -1,5 +1,6 @@
 // Stage 1 of the tracking policy's training (issue 21): DAgger from the whole-body controller.
-// Each round, episodes run on the training clips (a clip and a start frame drawn uniformly), the
+// Each round, episodes run on the training clips (a clip and a start frame drawn uniformly, or
+// where the student fell most: start_sampling: adaptive, start_sampler.h), the
 // executed command being the teacher's (`wbc`) with probability beta = beta_decay^round and the
 // student's otherwise; at every visited state the teacher labels the student's observation with
 // the action that gives the teacher's torque at the policy's gains:
@@ -22,6 +23,7 @@
 #include "dart/core/config.h"
 #include "dart/motion/clip.h"
 #include "dart/policy/mlp_policy.h"
+#include "dart/policy_train/start_sampler.h"
 #include "dart/sim/scene.h"
 #include "dart/tasks/task.h"
 
@@ -47,6 +49,9 @@ struct DaggerOptions {
   std::string teacher_config = "";  // YAML of the teacher's options ("" = its defaults)
   int threads = 2;
   uint64_t seed = 1;
+  // Episode starts (start_sampler.h): a Step after each round, so alpha weighs a round's falls.
+  StartSamplingOptions start{
+      .adaptive = false, .alpha = 0.2, .uniform_ratio = 0.1, .bin_frames = 50};
   // Reads the keys above (the observation set by name) over the defaults; unknown keys named.
   static DaggerOptions FromConfig(const Config& section);
 };
@@ -59,6 +64,7 @@ struct DaggerRound {
   int episodes = 0;
   int to_end = 0;  // episodes tracked to their end
   double mean_tracked_s = 0;
+  double start_concentration = 1;  // the likeliest start bin over the uniform one, after it
   double wall_s = 0;
 };
 

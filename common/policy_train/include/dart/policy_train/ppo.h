@@ -2,7 +2,8 @@
 // as BeyondMimic trains it (facts.md "BeyondMimic / mjlab tracking"), sized for a CPU:
 //
 // - vectorised environments: `envs` scenes, each on a training clip from a uniformly drawn start
-//   frame; physics on `threads` worker threads, the networks batched on the calling thread;
+//   frame (or BeyondMimic's adaptive draw: start_sampling: adaptive, start_sampler.h, a Step per
+//   control step); physics on `threads` worker threads, the networks batched on the calling thread;
 // - the actor is the policy's MLP (its normaliser frozen: the distilled policy's input stays what
 //   it was trained on) with a Gaussian of learned, state-independent log std; the critic is its own
 //   MLP on the *privileged* observation (asymmetric): BeyondMimic's 160 actor values, the 14
@@ -35,6 +36,7 @@
 #include "dart/core/config.h"
 #include "dart/policy/mlp_policy.h"
 #include "dart/policy_train/dagger.h"
+#include "dart/policy_train/start_sampler.h"
 
 namespace dart::policy_train {
 
@@ -60,6 +62,7 @@ struct PpoOptions {
   double push_velocity = 0.5;  // m/s, the largest pelvis velocity change of a push
   int threads = 2;
   uint64_t seed = 1;
+  StartSamplingOptions start;  // BeyondMimic's alpha 0.001 per step
   static PpoOptions FromConfig(const Config& section);
 };
 
@@ -72,6 +75,7 @@ struct PpoIteration {
   int episodes = 0, falls = 0;
   double value_loss = 0, surrogate = 0, entropy = 0, kl = 0, lr = 0, std = 0;
   double physics_s = 0, network_s = 0, update_s = 0, wall_s = 0;  // where the time went
+  double start_concentration = 1;  // the likeliest start bin over the uniform one, after it
 };
 
 using PpoObserver = std::function<void(const PpoIteration&, const policy::MlpPolicy&)>;

@@ -18,13 +18,22 @@
 
 namespace dart::evaluator {
 
+// The policy a job's tracker_version names, as the evaluator service received it on dart/models:
+// `checkpoint` overrides the `checkpoint:` of the job's tracker options; a non-empty `error`
+// (the version never came) becomes the result's error.
+struct TrackerModel {
+  std::string checkpoint;
+  std::string error;
+};
+
 // What one worker thread keeps between jobs: tasks are loaded once.
 class JobEvaluator {
  public:
   // `fitness_config` and `robot_model` are paths ("" = the defaults under configs/).
   JobEvaluator(const std::string& fitness_config, const std::string& robot_model);
 
-  dart::msg::EvalResult Evaluate(const dart::msg::EvalJob& job, const std::string& worker_id);
+  dart::msg::EvalResult Evaluate(const dart::msg::EvalJob& job, const std::string& worker_id,
+                                 const TrackerModel& model = {});
 
   const fitness::FitnessFunction& fitness() const { return fitness_; }
 

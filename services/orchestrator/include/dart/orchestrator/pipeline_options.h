@@ -12,6 +12,7 @@
 #include "dart/dispatch/dispatcher.h"
 #include "dart/generator/options.h"
 #include "dart/motion/resample.h"
+#include "dart/policy_train/dagger.h"
 
 namespace dart::orchestrator {
 
@@ -52,6 +53,9 @@ struct PipelineOptions {
   int train_steps = 50;     // per iteration, warm started; 0: no retraining (the baseline)
   int generator_batch = 8;  // candidates per batched generation
   int max_per_bin = 4;      // training set balancing
+  // The tracker step of each generation with the `policy` tracker (trainer.policy): DAgger
+  // rounds warm started from the latest policy, on the training set's rollouts.
+  policy_train::DaggerOptions policy_training;
 
   // Evaluation.
   std::string tracker = "wbc";
