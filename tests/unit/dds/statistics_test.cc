@@ -45,20 +45,28 @@ class TopicsSeen : public fdds::DomainParticipantListener {
 };
 
 TEST(Statistics, EnabledParticipantsPublishTheStatisticsTopics) {
+  {
+    // Off by default: a plain participant publishes none.
+    TopicsSeen seen;
+    auto watcher = Participant::Create({.domain_id = testing::TestDomain(),
+                                        .profile = "loopback",
+                                        .name = "statistics watcher",
+                                        .listener = &seen});
+    auto plain = Participant::Create(
+        {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "plain"});
+    EXPECT_EQ(seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(2000)), 0u);
+  }
+  // Enabled as the commands enable it: before any participant exists (setenv is not safe while
+  // other threads may read the environment).
+  EXPECT_FALSE(StatisticsEnabled());
+  EnableStatistics();
+  EXPECT_TRUE(StatisticsEnabled());
+  EXPECT_STREQ(std::getenv("FASTDDS_STATISTICS"), kAllStatisticsTopics);
   TopicsSeen seen;
   auto watcher = Participant::Create({.domain_id = testing::TestDomain(),
                                       .profile = "loopback",
                                       .name = "statistics watcher",
                                       .listener = &seen});
-  // Off by default: a plain participant publishes none.
-  auto plain = Participant::Create(
-      {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "plain"});
-  EXPECT_EQ(seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(2000)), 0u);
-
-  EXPECT_FALSE(StatisticsEnabled());
-  EnableStatistics();
-  EXPECT_TRUE(StatisticsEnabled());
-  EXPECT_STREQ(std::getenv("FASTDDS_STATISTICS"), kAllStatisticsTopics);
   auto with = Participant::Create(
       {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "with statistics"});
   const size_t n = seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(10000));
