@@ -104,7 +104,7 @@ void EvaluatorService::OnModel(const dart::msg::ModelUpdate& update) {
     spdlog::error("evaluator {}: policy update {} rejected: {}", id(), update.version(), e.what());
     SetMessage(fmt::format("policy update {} rejected: {}", update.version(), e.what()));
   }
-  cv_.notify_all();
+  models_cv_.notify_all();
 }
 
 TrackerModel EvaluatorService::ModelFor(const dart::msg::EvalJob& job) {
@@ -112,8 +112,8 @@ TrackerModel EvaluatorService::ModelFor(const dart::msg::EvalJob& job) {
   if (job.tracker() != "policy" || job.tracker_version() == 0) return m;
   const std::pair<std::string, uint32_t> key{job.run_name(), job.tracker_version()};
   std::unique_lock<std::mutex> lock(mutex_);
-  const bool have = cv_.wait_for(lock, std::chrono::duration<double>(options_.model_wait_s),
-                                 [&] { return stop_ || policies_.count(key) > 0; });
+  const bool have = models_cv_.wait_for(lock, std::chrono::duration<double>(options_.model_wait_s),
+                                        [&] { return stop_ || policies_.count(key) > 0; });
   if (have && policies_.count(key) > 0) {
     m.checkpoint = policies_.at(key).string();
   } else {
@@ -190,6 +190,7 @@ void EvaluatorService::OnDeactivate() {
     queue_.clear();
   }
   cv_.notify_all();
+  models_cv_.notify_all();
   for (auto& t : threads_) t.join();
   threads_.clear();
 }

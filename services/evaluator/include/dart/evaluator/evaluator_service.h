@@ -67,7 +67,9 @@ class EvaluatorService : public dds::Service {
   std::unique_ptr<dds::Subscriber<dart::msg::ModelUpdatePubSubType>> models_;
 
   std::mutex mutex_;
-  std::condition_variable cv_;
+  std::condition_variable cv_;  // the job queue
+  std::condition_variable
+      models_cv_;  // a policy arrived (its own: a job's notify_one is the queue's)
   std::deque<dart::msg::EvalJob> queue_;
   std::set<std::pair<std::string, uint32_t>> seen_;                             // (job id, attempt)
   std::map<std::pair<std::string, uint32_t>, std::filesystem::path> policies_;  // (run, version)
