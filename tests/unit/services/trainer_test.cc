@@ -45,6 +45,43 @@ motion::Clip Carry(double dx, double dy, int frames = 80) {
   return test_support::CarryClip(dx, dy, frames, /*arm_motion=*/true);
 }
 
+// Every sample of a topic, as a real subscriber on `participant` receives it.
+template <typename PubSub>
+class Received {
+ public:
+  using Message = typename PubSub::type;
+  Received(const std::shared_ptr<dds::Participant>& participant, const std::string& topic,
+           dds::TopicClass topic_class)
+      : subscriber_(participant, topic, topic_class, Callbacks()) {}
+  std::vector<Message> Samples() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return samples_;
+  }
+
+ private:
+  typename dds::Subscriber<PubSub>::Callbacks Callbacks() {
+    typename dds::Subscriber<PubSub>::Callbacks cb;
+    cb.on_sample = [this](const Message& m, const dds::fdds::SampleInfo&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      samples_.push_back(m);
+    };
+    return cb;
+  }
+  mutable std::mutex mutex_;
+  std::vector<Message> samples_;
+  dds::Subscriber<PubSub> subscriber_;
+};
+
+// Polls `done` every 20 ms for up to 60 s.
+template <typename F>
+bool WaitUntil(F done) {
+  for (int i = 0; i < 3000; ++i) {
+    if (done()) return true;
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return false;
+}
+
 // An archive in `run_dir` with elites carrying the box by each displacement, fitness given.
 void FillArchive(const fs::path& run_dir,
                  const std::vector<std::tuple<std::string, double, double, double>>& elites) {
@@ -150,23 +187,10 @@ TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
   gen.Activate();
 
   auto side = dds::testing::LoopbackParticipant("orchestrator");
-  std::mutex mutex;
-  std::vector<dart::msg::ModelUpdate> updates;
-  std::vector<dart::msg::EvalJob> candidates;
-  dds::Subscriber<dart::msg::ModelUpdatePubSubType>::Callbacks mcb;
-  mcb.on_sample = [&](const dart::msg::ModelUpdate& u, const dds::fdds::SampleInfo&) {
-    std::lock_guard<std::mutex> lock(mutex);
-    updates.push_back(u);
-  };
-  dds::Subscriber<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
-                                                           dds::TopicClass::kModels, mcb);
-  dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks ccb;
-  ccb.on_sample = [&](const dart::msg::EvalJob& j, const dds::fdds::SampleInfo&) {
-    std::lock_guard<std::mutex> lock(mutex);
-    candidates.push_back(j);
-  };
-  dds::Subscriber<dart::msg::EvalJobPubSubType> cand(side, dds::topics::kCandidates,
-                                                     dds::TopicClass::kWork, ccb);
+  Received<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
+                                                    dds::TopicClass::kModels);
+  Received<dart::msg::EvalJobPubSubType> candidates(side, dds::topics::kCandidates,
+                                                    dds::TopicClass::kWork);
   dds::Publisher<dart::msg::TrainRequestPubSubType> requests(side, dds::topics::kTrainRequests,
                                                              dds::TopicClass::kGoals);
   dds::Publisher<dart::msg::GoalBatchPubSubType> goals(side, dds::topics::kGoals,
@@ -182,22 +206,8 @@ TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
   r.fresh(true);
   r.steps(3);
   requests.Write(r);
-  auto wait = [&](auto pred) {
-    for (int i = 0; i < 1500; ++i) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (pred()) return true;
-      }
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-    return false;
-  };
-  ASSERT_TRUE(wait([&] { return !updates.empty(); }));
-  dart::msg::ModelUpdate u;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    u = updates.back();
-  }
+  ASSERT_TRUE(WaitUntil([&] { return !models.Samples().empty(); }));
+  const dart::msg::ModelUpdate u = models.Samples().back();
   EXPECT_EQ(u.error(), "");
   EXPECT_EQ(u.request_id(), 7u);
   EXPECT_EQ(u.version(), 1u);
@@ -205,18 +215,19 @@ TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
   EXPECT_EQ(wire::Sha256Hex(u.bytes()), u.sha256().to_string());
   EXPECT_EQ(wire::ReadFileBytes(dir / "checkpoints" / "generator_v1.pt"), u.bytes());
   EXPECT_NE(u.note().find("2 rollouts of 2 elites in 2 bins"), std::string::npos) << u.note();
-  ASSERT_TRUE(wait([&] { return gen.model_version() == 1; }));
+  ASSERT_TRUE(WaitUntil([&] { return gen.model_version() == 1; }));
 
   // The tracker step is answered as skipped.
   r.request_id(8);
   r.kind(dart::msg::ModelKind::MODEL_TRACKER);
   requests.Write(r);
-  ASSERT_TRUE(wait([&] { return updates.size() >= 2 && updates.back().request_id() == 8; }));
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    EXPECT_EQ(updates.back().version(), 0u);
-    EXPECT_NE(updates.back().note().find("tracker training skipped"), std::string::npos);
-  }
+  ASSERT_TRUE(WaitUntil([&] {
+    const auto all = models.Samples();
+    return all.size() >= 2 && all.back().request_id() == 8;
+  }));
+  const dart::msg::ModelUpdate skipped = models.Samples().back();
+  EXPECT_EQ(skipped.version(), 0u);
+  EXPECT_NE(skipped.note().find("tracker training skipped"), std::string::npos);
 
   dart::msg::GoalBatch b;
   b.batch_id(9);
@@ -231,10 +242,9 @@ TEST(TrainerAndGenerator, PretrainPublishLoadAndGenerate) {
     b.goals().push_back(goal);
   }
   goals.Write(b);
-  ASSERT_TRUE(wait([&] { return candidates.size() >= 3; }));
-  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_TRUE(WaitUntil([&] { return candidates.Samples().size() >= 3; }));
   std::set<std::string> ids;
-  for (const auto& c : candidates) {
+  for (const auto& c : candidates.Samples()) {
     ids.insert(c.job_id().to_string());
     EXPECT_EQ(c.worker_id(), "");
     EXPECT_EQ(c.generator_version(), 1u);
@@ -282,39 +292,16 @@ TEST(TrainerAndEvaluator, ThePolicyIsRetrainedPublishedAndTrackedWith) {
   eval.Activate();
 
   auto side = dds::testing::LoopbackParticipant("orchestrator");
-  std::mutex mutex;
-  std::vector<dart::msg::ModelUpdate> updates;
-  std::vector<dart::msg::EvalResult> results;
-  dds::Subscriber<dart::msg::ModelUpdatePubSubType>::Callbacks mcb;
-  mcb.on_sample = [&](const dart::msg::ModelUpdate& u, const dds::fdds::SampleInfo&) {
-    std::lock_guard<std::mutex> lock(mutex);
-    updates.push_back(u);
-  };
-  dds::Subscriber<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
-                                                           dds::TopicClass::kModels, mcb);
-  dds::Subscriber<dart::msg::EvalResultPubSubType>::Callbacks rcb;
-  rcb.on_sample = [&](const dart::msg::EvalResult& r, const dds::fdds::SampleInfo&) {
-    std::lock_guard<std::mutex> lock(mutex);
-    results.push_back(r);
-  };
-  dds::Subscriber<dart::msg::EvalResultPubSubType> result_sub(side, dds::topics::kEvalResults,
-                                                              dds::TopicClass::kWork, rcb);
+  Received<dart::msg::ModelUpdatePubSubType> models(side, dds::topics::kModels,
+                                                    dds::TopicClass::kModels);
+  Received<dart::msg::EvalResultPubSubType> results(side, dds::topics::kEvalResults,
+                                                    dds::TopicClass::kWork);
   dds::Publisher<dart::msg::TrainRequestPubSubType> requests(side, dds::topics::kTrainRequests,
                                                              dds::TopicClass::kGoals);
   dds::Publisher<dart::msg::EvalJobPubSubType> jobs(side, dds::topics::kEvalJobs,
                                                     dds::TopicClass::kWork);
   ASSERT_TRUE(requests.WaitForReaders(1, seconds(10)));
   ASSERT_TRUE(jobs.WaitForReaders(1, seconds(10)));
-  auto wait = [&](auto pred) {
-    for (int i = 0; i < 3000; ++i) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (pred()) return true;
-      }
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-    return false;
-  };
 
   dart::msg::TrainRequest r;
   r.request_id(3);
@@ -323,12 +310,8 @@ TEST(TrainerAndEvaluator, ThePolicyIsRetrainedPublishedAndTrackedWith) {
   r.kind(dart::msg::ModelKind::MODEL_TRACKER);
   r.generation(0);
   requests.Write(r);
-  ASSERT_TRUE(wait([&] { return !updates.empty(); }));
-  dart::msg::ModelUpdate u;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    u = updates.back();
-  }
+  ASSERT_TRUE(WaitUntil([&] { return !models.Samples().empty(); }));
+  const dart::msg::ModelUpdate u = models.Samples().back();
   ASSERT_EQ(u.error(), "");
   EXPECT_EQ(u.kind(), dart::msg::ModelKind::MODEL_TRACKER);
   EXPECT_EQ(u.version(), 1u);
@@ -342,7 +325,7 @@ TEST(TrainerAndEvaluator, ThePolicyIsRetrainedPublishedAndTrackedWith) {
   const policy::MlpPolicy trained = policy::MlpPolicy::Load(v1);
   EXPECT_EQ(trained.stage, "dagger");
   EXPECT_EQ(trained.iterations, 1);
-  ASSERT_TRUE(wait([&] { return eval.Counter("models_loaded") == 1; }));
+  ASSERT_TRUE(WaitUntil([&] { return eval.Counter("models_loaded") == 1; }));
 
   dart::msg::EvalJob job;
   job.job_id("tp/g1/i0/e1/c0000");
@@ -360,12 +343,9 @@ TEST(TrainerAndEvaluator, ThePolicyIsRetrainedPublishedAndTrackedWith) {
   missing.job_id("tp/g1/i0/e1/c0001");
   missing.tracker_version(2);
   jobs.Write(missing);
-  ASSERT_TRUE(wait([&] { return results.size() >= 2; }));
+  ASSERT_TRUE(WaitUntil([&] { return results.Samples().size() >= 2; }));
   std::map<std::string, dart::msg::EvalResult> by_id;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& m : results) by_id[m.job_id().to_string()] = m;
-  }
+  for (const auto& m : results.Samples()) by_id[m.job_id().to_string()] = m;
   const dart::msg::EvalResult& got = by_id.at("tp/g1/i0/e1/c0000");
   EXPECT_EQ(got.error(), "");
   EXPECT_EQ(got.tracker_version(), 1u);
