@@ -46,20 +46,16 @@ std::vector<policy_train::TrainingClip> TrainingClips(const TrainArgs& a) {
   std::vector<policy_train::TrainingClip> clips;
   std::map<std::string, int> per_task;
   for (const fs::path& f : ClipFiles(a.clips)) {
-    policy_train::TrainingClip c;
-    c.name = f.filename().string();
-    c.clip = motion::ReadClip(f);
-    const std::string name = ClipTask(a.task, c.clip);
+    motion::Clip clip = motion::ReadClip(f);
+    const std::string name = ClipTask(a.task, clip);
+    auto& t = tasks_by_name[name];
     try {
-      auto& t = tasks_by_name[name];
       if (!t) t = tasks::LoadTask(name);
-      c.task = t;
     } catch (const Error& e) {
       Fail("{}: {}", f.string(), e.what());
     }
-    c.scene = tracking::TaskSceneOptions(*c.task, c.clip);
     ++per_task[name];
-    clips.push_back(std::move(c));
+    clips.push_back(policy_train::TaskTrainingClip(f.filename().string(), std::move(clip), t));
   }
   std::string counts;
   for (const auto& [name, n] : per_task) {

@@ -292,6 +292,8 @@ Config Config::Merge(const Config& base, const Config& over) {
                base.file() + " + " + over.file());
 }
 
+void Config::SetString(const std::string& key, const std::string& value) { node_[key] = value; }
+
 void Config::ApplyOverride(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -16,6 +16,7 @@
 #include "actor_net.h"
 #include "dart/core/blas_check.h"
 #include "dart/core/error.h"
+#include "dart/tracking/evaluation.h"
 #include "dart/tracking/policy_tracker.h"
 #include "dart/tracking/rollout.h"
 #include "dart/tracking/tracker.h"
@@ -181,6 +182,23 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   return o;
 }
 
+TrainingClip TaskTrainingClip(std::string name, motion::Clip clip,
+                              std::shared_ptr<const tasks::Task> task) {
+  TrainingClip c;
+  c.name = std::move(name);
+  c.clip = std::move(clip);
+  c.scene = tracking::TaskSceneOptions(*task, c.clip);
+  c.task = std::move(task);
+  return c;
+}
+
+std::vector<int> FrameCounts(const std::vector<TrainingClip>& clips) {
+  std::vector<int> frames;
+  frames.reserve(clips.size());
+  for (const TrainingClip& c : clips) frames.push_back(std::max(2, c.clip.frames()));
+  return frames;
+}
+
 void TeacherLabel(const sim::PdCommand& teacher, const sim::JointVector& q,
                   const sim::JointVector& dq, const policy::MlpPolicy& policy, double clip,
                   std::span<float> action) {
@@ -209,9 +227,7 @@ std::vector<DaggerRound> TrainDagger(policy::MlpPolicy& policy,
   torch::optim::Adam optim(net.parameters(), torch::optim::AdamOptions(options.lr));
   std::vector<DaggerRound> rows;
   const int first_round = static_cast<int>(policy.iterations);
-  std::vector<int> frames;
-  for (const TrainingClip& c : clips) frames.push_back(std::max(2, c.clip.frames()));
-  StartSampler starts(frames, options.start);
+  StartSampler starts(FrameCounts(clips), options.start);
   for (int k = 0; k < options.rounds; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     DaggerRound row;

@@ -73,9 +73,7 @@ class VecEnvs {
           const PpoOptions& options, int fixed_start = -1)
       : policy_(policy), options_(options), fall_(), fixed_start_(fixed_start) {
     for (const TrainingClip& c : clips) Prepare(c);
-    std::vector<int> frames;
-    for (const TrainingClip& c : clips) frames.push_back(std::max(2, c.clip.frames()));
-    starts_ = std::make_unique<StartSampler>(frames, options.start);
+    starts_ = std::make_unique<StartSampler>(FrameCounts(clips), options.start);
     envs_.resize(static_cast<size_t>(options.envs));
     for (size_t i = 0; i < envs_.size(); ++i) {
       envs_[i].rng.seed(options.seed * 1000003ULL + i);

@@ -112,10 +112,10 @@ TrackerModel EvaluatorService::ModelFor(const dart::msg::EvalJob& job) {
   if (job.tracker() != "policy" || job.tracker_version() == 0) return m;
   const std::pair<std::string, uint32_t> key{job.run_name(), job.tracker_version()};
   std::unique_lock<std::mutex> lock(mutex_);
-  const bool have = models_cv_.wait_for(lock, std::chrono::duration<double>(options_.model_wait_s),
-                                        [&] { return stop_ || policies_.count(key) > 0; });
-  if (have && policies_.count(key) > 0) {
-    m.checkpoint = policies_.at(key).string();
+  models_cv_.wait_for(lock, std::chrono::duration<double>(options_.model_wait_s),
+                      [&] { return stop_ || policies_.count(key) > 0; });
+  if (const auto it = policies_.find(key); it != policies_.end()) {
+    m.checkpoint = it->second.string();
   } else {
     m.error =
         fmt::format("policy version {} of run {} did not arrive on dart/models within {:.0f} s",

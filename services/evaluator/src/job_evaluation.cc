@@ -25,16 +25,6 @@ fitness::FitnessOptions FitnessOptionsFrom(const std::string& path) {
                                                     : path);
 }
 
-// A YAML double-quoted scalar.
-std::string Quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 robot::RobotModel RobotFrom(const std::string& path) {
   return path.empty() ? robot::RobotModel::Load() : robot::RobotModel::Load(path);
 }
@@ -83,12 +73,15 @@ dart::msg::EvalResult JobEvaluator::Evaluate(const dart::msg::EvalJob& job,
     reference = wire::FromMessage(job.clip(), what + " clip");
     motion::ComputeForwardKinematics(robot_.model(), reference);
     r.clip_s = reference.duration();
-    Config config = Config::Parse(job.tracker_config(), what + " tracker_config");
-    if (!model.checkpoint.empty()) config.ApplyOverride("checkpoint=" + Quoted(model.checkpoint));
-    const auto tracker = tracking::MakeTracker(
-        r.tracker, task,
-        job.tracker_config().empty() && model.checkpoint.empty() ? std::nullopt
-                                                                 : std::optional<Config>(config));
+    std::optional<Config> overrides;
+    if (!job.tracker_config().empty()) {
+      overrides = Config::Parse(job.tracker_config(), what + " tracker_config");
+    }
+    if (!model.checkpoint.empty()) {  // the policy version the job names, as received
+      if (!overrides) overrides = Config::Parse("{}", what + " tracker_config");
+      overrides->SetString("checkpoint", model.checkpoint);
+    }
+    const auto tracker = tracking::MakeTracker(r.tracker, task, overrides);
     const tracking::EvalReport report =
         tracking::EvaluateReference(task, *tracker, reference, fitness_);
     archive::SetFitness(report.fitness, r);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <functional>
 #include <regex>
 
 #include "dart/archive/archive.h"
@@ -16,7 +17,7 @@
 #include "dart/report/run_report.h"
 #include "dart/robot/robot_model.h"
 #include "dart/tasks/task_registry.h"
-#include "dart/tracking/evaluation.h"
+#include "dart/tracking/policy_tracker.h"
 #include "dart/trainer/training_set.h"
 #include "dart/wire/model_message.h"
 
@@ -44,13 +45,34 @@ std::optional<std::pair<uint32_t, fs::path>> LatestCheckpoint(const fs::path& di
 
 namespace {
 
-// The policy the run starts from: `checkpoint:` of its tracker options.
+// The policy the run starts from: the `checkpoint:` of its tracker options, as the tracker reads
+// it.
 fs::path InitialPolicy(const std::string& tracker_config) {
-  const Config c = Config::Parse(tracker_config, "eval.tracker_options");
-  if (tracker_config.empty() || !c.Has("checkpoint")) {
-    Fail("the policy tracker needs eval.tracker_options.checkpoint: the policy to start from");
-  }
-  return c.GetString("checkpoint");
+  return tracking::PolicyTrackerOptions::FromConfig(
+             Config::Parse(tracker_config, "eval.tracker_options"))
+      .checkpoint;
+}
+
+// A checkpoint file as the ModelUpdate that carries it (its bytes and SHA-256).
+dart::msg::ModelUpdate CheckpointUpdate(dart::msg::ModelKind kind, uint32_t version,
+                                        const std::string& format, const fs::path& file) {
+  dart::msg::ModelUpdate u;
+  u.kind(kind);
+  u.version(version);
+  u.format(format);
+  wire::SetModelBytes(file, u);
+  return u;
+}
+
+// Writes <dir>/<prefix>_v<version><ext> through `save` (to a .part file first, then renamed, so
+// that LatestCheckpoint never sees half a file).
+fs::path SaveVersioned(const fs::path& dir, const std::string& prefix, const std::string& ext,
+                       uint32_t version, const std::function<void(const fs::path&)>& save) {
+  const fs::path file = dir / fmt::format("{}_v{}{}", prefix, version, ext);
+  const fs::path part = dir / fmt::format("{}_v{}.part{}", prefix, version, ext);
+  save(part);
+  fs::rename(part, file);
+  return file;
 }
 
 }  // namespace
@@ -74,29 +96,23 @@ void TrainerService::OnConfigure() {
 // later.
 void TrainerService::RepublishLatest() {
   const fs::path dir = options_.run_dir / "checkpoints";
+  auto republish = [&](dart::msg::ModelUpdate u, const fs::path& file) {
+    u.run_name(options_.run_name);
+    u.created_ns(dds::NowNs());
+    u.note("republished at start: " + file.filename().string());
+    Publish(u);
+  };
   if (auto latest = LatestCheckpoint(dir, "policy", ".npz");
       latest && options_.tracker == "policy") {
-    dart::msg::ModelUpdate u;
-    u.kind(dart::msg::ModelKind::MODEL_TRACKER);
-    u.version(latest->first);
-    u.format("dart-policy");
-    u.run_name(options_.run_name);
-    u.created_ns(dds::NowNs());
-    u.note("republished at start: " + latest->second.filename().string());
-    wire::SetModelBytes(latest->second, u);
-    Publish(u);
+    republish(CheckpointUpdate(dart::msg::ModelKind::MODEL_TRACKER, latest->first, "dart-policy",
+                               latest->second),
+              latest->second);
   }
   if (auto latest = LatestCheckpoint(dir)) {
-    dart::msg::ModelUpdate u;
-    u.kind(dart::msg::ModelKind::MODEL_GENERATOR);
-    u.version(latest->first);
-    u.format("dart-generator");
-    u.run_name(options_.run_name);
+    dart::msg::ModelUpdate u = CheckpointUpdate(dart::msg::ModelKind::MODEL_GENERATOR,
+                                                latest->first, "dart-generator", latest->second);
     u.task(generator::Generator::Load(latest->second).task_name());
-    u.created_ns(dds::NowNs());
-    u.note("republished at start: " + latest->second.filename().string());
-    wire::SetModelBytes(latest->second, u);
-    Publish(u);
+    republish(u, latest->second);
     SetMessage(fmt::format("latest model version {}", latest->first));
   }
 }
@@ -183,14 +199,10 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
                set.clips.size(), set.elites, set.bins, steps);
   const generator::TrainReport report = gen->Train(set.clips, *task);
   const uint32_t version = latest ? latest->first + 1 : 1;
-  const fs::path file = dir / fmt::format("generator_v{}.pt", version);
-  const fs::path part = dir / fmt::format("generator_v{}.pt.part", version);
-  gen->Save(part);
-  fs::rename(part, file);
-  dart::msg::ModelUpdate u;
-  u.kind(dart::msg::ModelKind::MODEL_GENERATOR);
-  u.version(version);
-  u.format("dart-generator");
+  const fs::path file = SaveVersioned(dir, "generator", ".pt", version,
+                                      [&](const fs::path& part) { gen->Save(part); });
+  dart::msg::ModelUpdate u =
+      CheckpointUpdate(dart::msg::ModelKind::MODEL_GENERATOR, version, "dart-generator", file);
   u.note(
       fmt::format("{} rollouts of {} elites in {} bins (at most {} per bin), {} steps{}, loss "
                   "{:.4g} -> {:.4g}, {:.1f} s",
@@ -198,7 +210,6 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
                   request.fresh() || !latest ? " from scratch"
                                              : " from version " + std::to_string(latest->first),
                   report.first_loss, report.last_loss, report.seconds));
-  wire::SetModelBytes(file, u);
   Count("generator_trainings");
   SetMessage(fmt::format("model version {}: {}", version, u.note()));
   spdlog::info("trainer {}: version {}: {}", id(), version, u.note());
@@ -206,9 +217,9 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
 }
 
 dart::msg::ModelUpdate TrainerService::TrainTracker(const dart::msg::TrainRequest& request) {
-  dart::msg::ModelUpdate u;
-  u.kind(dart::msg::ModelKind::MODEL_TRACKER);
   if (options_.tracker != "policy") {
+    dart::msg::ModelUpdate u;
+    u.kind(dart::msg::ModelKind::MODEL_TRACKER);
     u.version(0);
     u.format("none");
     u.note(fmt::format(
@@ -228,12 +239,8 @@ dart::msg::ModelUpdate TrainerService::TrainTracker(const dart::msg::TrainReques
   const int64_t rounds_before = policy.iterations;
   std::vector<policy_train::TrainingClip> clips;
   for (size_t i = 0; i < set.clips.size(); ++i) {
-    policy_train::TrainingClip c;
-    c.name = fmt::format("elite {}", set.elite_ids[i]);
-    c.clip = set.clips[i];
-    c.scene = tracking::TaskSceneOptions(*task, c.clip);
-    c.task = task;
-    clips.push_back(std::move(c));
+    clips.push_back(policy_train::TaskTrainingClip(fmt::format("elite {}", set.elite_ids[i]),
+                                                   set.clips[i], task));
   }
   spdlog::info("trainer {}: retraining the policy ({}) on {} rollouts, {} DAgger rounds", id(),
                from.filename().string(), clips.size(), options_.dagger.rounds);
@@ -243,19 +250,16 @@ dart::msg::ModelUpdate TrainerService::TrainTracker(const dart::msg::TrainReques
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const uint32_t version = latest ? latest->first + 1 : 1;
-  const fs::path file = dir / fmt::format("policy_v{}.npz", version);
-  const fs::path part = dir / fmt::format("policy_v{}.part.npz", version);
-  policy.Save(part);
-  fs::rename(part, file);
-  u.version(version);
-  u.format("dart-policy");
+  const fs::path file = SaveVersioned(dir, "policy", ".npz", version,
+                                      [&](const fs::path& part) { policy.Save(part); });
+  dart::msg::ModelUpdate u =
+      CheckpointUpdate(dart::msg::ModelKind::MODEL_TRACKER, version, "dart-policy", file);
   const policy_train::DaggerRound& last = rows.back();
   u.note(fmt::format(
       "{} DAgger rounds on {} rollouts of {} elites in {} bins, from {} ({} rounds before): "
       "{}/{} episodes to the end in the last round, loss {:.4g}, {:.1f} s",
       rows.size(), clips.size(), set.elites, set.bins, from.filename().string(), rounds_before,
       last.to_end, last.episodes, last.loss, seconds));
-  wire::SetModelBytes(file, u);
   Count("tracker_trainings");
   SetMessage(fmt::format("policy version {}: {}", version, u.note()));
   spdlog::info("trainer {}: policy version {}: {}", id(), version, u.note());

@@ -164,8 +164,8 @@ TEST(DartRun, BaselineTrainsOnceAndDrawsOverTheWholeGoalSpace) {
 // seeds make`, `dart tracker train`, 10 rounds of 128/128: 24 s), then the ci loop for two
 // generations with it. The trainer's tracker step writes policy_v1 and policy_v2 (one DAgger round
 // each, warm started), the seeds and generation 0 are tracked with the student (version 0),
-// generation 1 with version 1. Measured: generation 1's 12 candidates 12 tracked to the end
-// (another student: 7 of 12), 16 elites (4 from seeds).
+// generation 1 with version 1. Measured in 3 runs (alone, a loaded ctest, a clean-clone CI run):
+// generation 0 4 of 16 jobs tracked to the end, generation 1 12 of 12; bars 2 and 10.
 TEST(DartRun, ThePolicyTrackerIsRetrainedEachGenerationAndTheJobsFollowIt) {
   const fs::path dir = dart::test_support::MakeTempDir("run_e2e_policy");
   const DartResult seeds =
@@ -201,7 +201,8 @@ TEST(DartRun, ThePolicyTrackerIsRetrainedEachGenerationAndTheJobsFollowIt) {
       to_end[0], jobs[0], to_end[1], jobs[1]);
   EXPECT_EQ(jobs[0], 16);  // 4 seeds + 2 x 6 candidates
   EXPECT_EQ(jobs[1], 12);
-  EXPECT_GE(to_end[1], 1);
+  EXPECT_GE(to_end[0], 2);
+  EXPECT_GE(to_end[1], 10);
   ExpectElitesPassTheRule(archive, "kick");
   EXPECT_NE(ReadText(run / "logs" / "run.log").find("policy version 2 of run ci"),
             std::string::npos);

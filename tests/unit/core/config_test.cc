@@ -113,6 +113,16 @@ TEST(Config, OverridesReplaceAndCreateKeys) {
   EXPECT_FALSE(ErrorOf([&] { cfg.ApplyOverride("novalue"); }).empty());
 }
 
+TEST(Config, SetStringTakesTheTextAsItIs) {
+  // A path that YAML would read otherwise (a mapping, a comment) stays the string it was.
+  Config cfg = Config::Parse("{}", "s.yaml");
+  cfg.SetString("checkpoint", "/tmp/a: b #c/policy_v1.npz");
+  EXPECT_EQ(cfg.GetString("checkpoint"), "/tmp/a: b #c/policy_v1.npz");
+  Config empty = Config::Parse("", "s.yaml");
+  empty.SetString("checkpoint", "x.npz");
+  EXPECT_EQ(empty.GetString("checkpoint"), "x.npz");
+}
+
 TEST(Config, SubtreeTextMarksTheSectionKnown) {
   const Config cfg = Config::Parse("a: 1\nopaque:\n  x: {y: 2}\n  z: [1, 2]\n", "t.yaml");
   cfg.GetInt("a");

@@ -44,16 +44,20 @@ class TopicsSeen : public fdds::DomainParticipantListener {
   std::set<std::string> topics_;
 };
 
+// A loopback participant on the test's domain named `name`, `listener` (if any) on it.
+std::shared_ptr<Participant> Join(const std::string& name, TopicsSeen* listener = nullptr) {
+  return Participant::Create({.domain_id = testing::TestDomain(),
+                              .profile = "loopback",
+                              .name = name,
+                              .listener = listener});
+}
+
 TEST(Statistics, EnabledParticipantsPublishTheStatisticsTopics) {
   {
     // Off by default: a plain participant publishes none.
     TopicsSeen seen;
-    auto watcher = Participant::Create({.domain_id = testing::TestDomain(),
-                                        .profile = "loopback",
-                                        .name = "statistics watcher",
-                                        .listener = &seen});
-    auto plain = Participant::Create(
-        {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "plain"});
+    auto watcher = Join("statistics watcher", &seen);
+    auto plain = Join("plain");
     EXPECT_EQ(seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(2000)), 0u);
   }
   // Enabled as the commands enable it: before any participant exists (setenv is not safe while
@@ -63,12 +67,8 @@ TEST(Statistics, EnabledParticipantsPublishTheStatisticsTopics) {
   EXPECT_TRUE(StatisticsEnabled());
   EXPECT_STREQ(std::getenv("FASTDDS_STATISTICS"), kAllStatisticsTopics);
   TopicsSeen seen;
-  auto watcher = Participant::Create({.domain_id = testing::TestDomain(),
-                                      .profile = "loopback",
-                                      .name = "statistics watcher",
-                                      .listener = &seen});
-  auto with = Participant::Create(
-      {.domain_id = testing::TestDomain(), .profile = "loopback", .name = "with statistics"});
+  auto watcher = Join("statistics watcher", &seen);
+  auto with = Join("with statistics");
   const size_t n = seen.WaitFor("_fastdds_statistics_", std::chrono::milliseconds(10000));
   std::printf("statistics topics discovered: %zu\n", n);
   EXPECT_GE(n, 1u);

@@ -81,6 +81,8 @@ class Config {
 
   // Overrides from "a.b.c=value" strings (command line --set), applied before reads.
   void ApplyOverride(const std::string& assignment);
+  // A top-level string value the program chose (a path), set before reads: no YAML parsing.
+  void SetString(const std::string& key, const std::string& value);
 
   const YAML::Node& node() const { return node_; }
 

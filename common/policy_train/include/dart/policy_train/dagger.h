@@ -77,6 +77,14 @@ struct TrainingClip {
   std::shared_ptr<const tasks::Task> task;
 };
 
+// A reference of `task` in the task's scene (tracking::TaskSceneOptions: the box from the task and
+// the clip), as `dart tracker train` and the trainer service train on it.
+TrainingClip TaskTrainingClip(std::string name, motion::Clip clip,
+                              std::shared_ptr<const tasks::Task> task);
+
+// Each clip's frame count, as StartSampler takes them (at least 2).
+std::vector<int> FrameCounts(const std::vector<TrainingClip>& clips);
+
 // What a round reports as it ends, with the policy as it is then (to save it).
 using DaggerObserver = std::function<void(const DaggerRound&, const policy::MlpPolicy&)>;
 
