@@ -142,7 +142,8 @@ void AddAttention(CLI::App& group) {
       for (const motion::Window& w :
            motion::SegmentClip(clip, gen.codec(), gen.options().TrainWindows())) {
         const Eigen::MatrixXd att = gen.GroupCrossAttention(
-            w.features, generator::WindowCondition(*task, goal, clip, w.anchor_frame));
+            w.features, generator::WindowCondition(*task, goal, clip, w.anchor_frame,
+                                                   gen.options().remaining_goal));
         sum = windows == 0 ? att : Eigen::MatrixXd(sum + att);
         ++windows;
       }

@@ -9,6 +9,7 @@ device: cpu
 window:
   history: 10    # h: history frames each segment is conditioned on (its last one is t0)
   horizon: 40    # H: frames each segment predicts (50 fps: 0.8 s)
+  remaining_goal: false  # also condition on what remains of a planar goal, in the anchor's heading frame
 
 model:
   architecture: dual   # dual: dual-branch DiT1D (global + local stream) | flat: single stream

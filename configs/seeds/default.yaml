@@ -73,8 +73,10 @@ script:                 # phase durations (s) and distances (m)
 
 tasks:                  # per-task overrides of any gait / body / script key above; they win over
                         # the shared keys. These are built in (the code's defaults):
-  push:
-    body: {lean: 0.02}  # less forward lean: margin when the palms leave the rear face
+  push:                 # less forward lean (margin when the palms leave the rear face), palms
+                        # nearer the edges (hold on the box's yaw), a slower step (docs/seeds.md)
+    body: {lean: 0.02, push_spread: 0.12}
+    gait: {single_support: 0.45, double_support: 0.25}
   kick:                 # the kick and the hand-off do not walk: the slower pace of the first
     gait: {weight_shift: 0.4}       # seeds, with which their fitness is higher (docs/seeds.md)
     script: {stand: 0.3}

@@ -28,9 +28,10 @@ box:
 # Options of the trackers for this task's references, over each tracker's defaults (a
 # --tracker-config or a pipeline's eval.tracker_options overrides these in turn): the pushes are
 # tracked with the measured hand-box contact forces as the hands' loads (the model of a gripped
-# box knows no push force; docs/control.md).
+# box knows no push force) and the palms pressed towards where the reference has the box
+# (`hand_anchor: path`: a box that lags its path is pushed on; docs/control.md, docs/seeds.md).
 tracker_options:
-  wbc: {hand_forces: measured}
+  wbc: {hand_forces: measured, hand_anchor: path}
 contacts:
   distance: 0.05          # m: a hand probe this close to the box surface in the reference = contact
   pairs:

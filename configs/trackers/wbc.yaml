@@ -67,7 +67,7 @@ load_ramp: 0.1           # s, a sole's load ramps in after touch-down and out be
 hand_loads: true         # a held box's weight on the hands in the inverse dynamics
 hand_forces: model       # model: a gripped box's weight + grip | measured: the hand-box contact forces of the last step (pushes)
 grip_depth: 0.02         # m, holding hands are driven this far into the box
-hand_anchor: reference   # reference: the hands' box places where the reference has the box, while it is off the floor | box: where it actually is
+hand_anchor: reference   # reference: the hands' box places where the reference has the box, while it is off the floor | box: where it actually is | path: where the reference has it, always (pushes)
 grip_force: 30.0         # N, each hand presses on the box while both touch it
 
 # The dynamics filter corrects the reference before it is tracked (docs/filter.md); the rollout

@@ -97,7 +97,7 @@ int ObjectRestEnd(const motion::Clip& clip, const SampleOptions& sample) {
 }
 
 Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& goal,
-                                const motion::Clip& clip, int anchor_frame) {
+                                const motion::Clip& clip, int anchor_frame, bool remaining_goal) {
   if (goal.size() != task.dims()) {
     Fail("generator: task {} has {} goal dims, the goal has {}", task.name(), task.dims(),
          goal.size());
@@ -108,8 +108,23 @@ Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& 
   const Eigen::VectorXd achieved = task.AchievedGoal(LightPrefix(clip, anchor_frame + 1));
   const double yaw0 = motion::SplitYaw(clip.RootQuat(0)).yaw;
   const double yaw = motion::SplitYaw(clip.RootQuat(anchor_frame)).yaw;
-  Eigen::VectorXd c(2 * goal.size() + 4);
-  c << goal, achieved, std::cos(yaw - yaw0), std::sin(yaw - yaw0), std::cos(yaw), std::sin(yaw);
+  Eigen::VectorXd c(2 * goal.size() + 4 + (remaining_goal ? 2 : 0));
+  c.head(2 * goal.size() + 4) << goal, achieved, std::cos(yaw - yaw0), std::sin(yaw - yaw0),
+      std::cos(yaw), std::sin(yaw);
+  if (remaining_goal) {
+    Eigen::Vector2d rest = Eigen::Vector2d::Zero();
+    const tasks::PlanarGoal planar = task.planar_goal();
+    if (planar != tasks::PlanarGoal::kNone) {
+      // In the world, then in the anchor's heading frame (headings as the task's metric takes
+      // them: tasks::Yaw).
+      const double frame_yaw =
+          planar == tasks::PlanarGoal::kStartHeading ? tasks::Yaw(clip.RootQuat(0)) : 0.0;
+      const Eigen::Vector2d world =
+          Eigen::Rotation2Dd(frame_yaw) * (goal.head<2>() - achieved.head<2>());
+      rest = Eigen::Rotation2Dd(-tasks::Yaw(clip.RootQuat(anchor_frame))) * world;
+    }
+    c.tail<2>() = rest;
+  }
   return c;
 }
 
@@ -173,7 +188,7 @@ struct Generator::Impl {
     group_of_dim = torch::tensor(god, torch::kInt64).to(device);
   }
 
-  int CondDim() const { return 2 * goal_dims + 4; }
+  int CondDim() const { return 2 * goal_dims + 4 + (options.remaining_goal ? 2 : 0); }
 
   torch::Tensor NormFeatures(const motion::RowMatrix& raw) const {
     motion::RowMatrix n = raw;
@@ -184,8 +199,10 @@ struct Generator::Impl {
   }
   torch::Tensor NormCond(const Eigen::VectorXd& c) const {
     if (c.size() != CondDim()) {
-      Fail("generator: condition has {} values, the model expects {} (2 x goal dims + 4)", c.size(),
-           CondDim());
+      Fail(
+          "generator: condition has {} values, the model expects {} (2 x goal dims + 4, + 2 "
+          "with window.remaining_goal)",
+          c.size(), CondDim());
     }
     return ToTensor(Eigen::VectorXd((c - cond_mean).cwiseQuotient(cond_std))).to(torch::kFloat32);
   }
@@ -297,7 +314,7 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
     const Eigen::VectorXd goal = task.AchievedGoal(light);
     for (const motion::Window& w : motion::SegmentClip(light, m.codec, spec)) {
       feats.push_back(w.features);
-      conds.push_back(WindowCondition(task, goal, light, w.anchor_frame));
+      conds.push_back(WindowCondition(task, goal, light, w.anchor_frame, m.options.remaining_goal));
     }
     starts.push_back(motion::SliceFrames(light, 0, 1));
   }
@@ -633,7 +650,7 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
       for (int i = 0; i < h; ++i) frames[i] = std::max(0, last - (h - 1) + i);
       anchors.push_back(motion::AnchorAt(out, last));
       histories.push_back(m.codec.Encode(out, frames, anchors.back(), h - 1));
-      conds.push_back(WindowCondition(task, goals[b], out, last));
+      conds.push_back(WindowCondition(task, goals[b], out, last, m.options.remaining_goal));
       window_seeds.push_back(seeds[b] * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(segments[b]));
       active.push_back(b);
     }

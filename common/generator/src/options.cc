@@ -93,6 +93,7 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   const Config window = config.Section("window", true);
   o.history = static_cast<int>(window.GetInt("history", o.history, Range::Between(1, 10000)));
   o.horizon = static_cast<int>(window.GetInt("horizon", o.horizon, Range::Between(1, 10000)));
+  o.remaining_goal = window.GetBool("remaining_goal", o.remaining_goal);
 
   o.device = config.GetEnum("device", {"cpu", "cuda", "auto"}, o.device);
   config.CheckNoUnknownKeys();
@@ -103,7 +104,7 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
 std::string GeneratorOptions::ToYaml() const {
   return fmt::format(
       "device: {}\n"
-      "window: {{history: {}, horizon: {}}}\n"
+      "window: {{history: {}, horizon: {}, remaining_goal: {}}}\n"
       "model: {{architecture: {}, width: {}, heads: {}, global_layers: {}, local_layers: {}, "
       "flat_layers: {}, mlp_ratio: {}, dropout: {}}}\n"
       "diffusion: {{train_steps: {}, ddim_steps: {}, unmask_prob: {}, unmask_fraction: {}, "
@@ -114,11 +115,11 @@ std::string GeneratorOptions::ToYaml() const {
       "sample: {{max_frames: {}, stop: {}, goal_tolerance: {}, min_segments: {}, rest_motion: {}, "
       "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, ground: {}, max_batch: "
       "{}}}\n",
-      device, history, horizon, model.architecture == Architecture::kFlat ? "flat" : "dual",
-      model.width, model.heads, model.global_layers, model.local_layers, model.flat_layers,
-      model.mlp_ratio, model.dropout, diffusion.train_steps, diffusion.ddim_steps,
-      diffusion.unmask_prob, diffusion.unmask_fraction, diffusion.goal_drop_prob,
-      diffusion.guidance, train.steps, train.batch, train.lr,
+      device, history, horizon, remaining_goal,
+      model.architecture == Architecture::kFlat ? "flat" : "dual", model.width, model.heads,
+      model.global_layers, model.local_layers, model.flat_layers, model.mlp_ratio, model.dropout,
+      diffusion.train_steps, diffusion.ddim_steps, diffusion.unmask_prob, diffusion.unmask_fraction,
+      diffusion.goal_drop_prob, diffusion.guidance, train.steps, train.batch, train.lr,
       train.lr_schedule == LrSchedule::kCosine ? "cosine" : "constant", train.warmup_steps,
       train.lr_final_fraction, train.weight_decay, train.ema, train.window_stride, train.seed,
       train.log_every, train.mirror, sample.max_frames,

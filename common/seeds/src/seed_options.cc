@@ -28,11 +28,15 @@ std::vector<Eigen::Vector2d> ReadPairs(const Config& s, const std::string& a, co
 }
 
 // The built-in per-task overrides (configs/seeds/default.yaml shows them under `tasks`): pushes
-// lean less (more forward margin when the hands leave the box); the kick and the hand-off, which
+// lean less (more forward margin when the hands leave the box), put the palms nearer the rear
+// face's edges (more hold on the box's yaw) and walk a slower step (docs/seeds.md, "Pushes that
+// arrive"); the kick and the hand-off, which
 // do not walk, keep the slower pace of the first seeds (with the walking tasks' faster one
 // their fitness drops: docs/seeds.md, the panels).
 constexpr const char* kTaskDefaults = R"(
-push: {body: {lean: 0.02}}
+push:
+  body: {lean: 0.02, push_spread: 0.12}
+  gait: {single_support: 0.45, double_support: 0.25}
 kick: {gait: {weight_shift: 0.4}, script: {stand: 0.3}}
 handoff:
   gait: {weight_shift: 0.4, single_support: 0.4}

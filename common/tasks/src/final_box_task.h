@@ -14,6 +14,7 @@ class FinalBoxTask : public Task {
     RequireObject(rollout);
     return rollout.ObjectPos(rollout.frames() - 1).head<2>();
   }
+  PlanarGoal planar_goal() const override { return PlanarGoal::kWorld; }
 };
 
 inline std::vector<GoalAxis> FinalBoxAxes() {

@@ -14,6 +14,7 @@ class PickPlaceTaskImpl : public Task {
     const Eigen::Vector3d moved = rollout.ObjectPos(rollout.frames() - 1) - rollout.ObjectPos(0);
     return InStartYawFrame(rollout, moved).head<2>();
   }
+  PlanarGoal planar_goal() const override { return PlanarGoal::kStartHeading; }
 };
 
 }  // namespace

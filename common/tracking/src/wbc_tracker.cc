@@ -45,7 +45,7 @@ WbcTrackerOptions WbcTrackerOptions::FromConfig(const Config& section) {
   o.hand_loads = section.GetBool("hand_loads", o.hand_loads);
   o.hand_forces = section.GetEnum("hand_forces", {"model", "measured"}, o.hand_forces);
   o.grip_depth = section.GetDouble("grip_depth", o.grip_depth, Range::Between(0, 0.1));
-  o.hand_anchor = section.GetEnum("hand_anchor", {"box", "reference"}, o.hand_anchor);
+  o.hand_anchor = section.GetEnum("hand_anchor", {"box", "reference", "path"}, o.hand_anchor);
   o.grip_force = section.GetDouble("grip_force", o.grip_force, Range::Between(0, 200));
   o.filter = section.GetBool("filter", o.filter);
   o.filter_config = section.GetString("filter_config", o.filter_config);
@@ -271,11 +271,13 @@ sim::PdCommand WbcTracker::Act(const sim::Scene& scene, int frame) {
     // pressed into it.
     const mjData* d = scene.data();
     const int box = scene.ids().box_body;
-    // The reference pose only while the reference carries the box and the box is off the floor:
-    // a box set down early (it sagged in the hands) is not pressed on through the floor, and a
-    // pushed box is held where it is.
+    // `reference`: the reference pose only while the reference carries the box and the box is
+    // off the floor: a box set down early (it sagged in the hands) is not pressed on through the
+    // floor. `path`: always the reference pose, so that a pushed box that lags its path is
+    // pressed on towards it.
     const bool on_reference =
-        options_.hand_anchor == "reference" && box_airborne_[k] && contacts.box_floor == 0;
+        options_.hand_anchor == "path" ||
+        (options_.hand_anchor == "reference" && box_airborne_[k] && contacts.box_floor == 0);
     const Eigen::Vector3d centre =
         on_reference
             ? Eigen::Vector3d(box_pos_.row(t).transpose())

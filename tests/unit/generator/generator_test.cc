@@ -318,6 +318,58 @@ TEST_F(TrainedGenerator, CrossAttentionRowsAreDistributions) {
   EXPECT_GE(a.minCoeff(), 0.0);
 }
 
+// window.remaining_goal: the goal minus what is achieved, in the anchor's heading frame, derived
+// here from the box's world positions instead of the task metric.
+TEST(Generator, RemainingGoalIsWhatIsLeftInTheAnchorHeadingFrame) {
+  const motion::Clip& demo = Demo();
+  const int anchor = 200;
+  const double yaw0 = tasks::Yaw(demo.RootQuat(0));
+  const double yaw = tasks::Yaw(demo.RootQuat(anchor));
+  std::printf("demo heading %.3f -> %.3f rad at frame %d\n", yaw0, yaw, anchor);
+  ASSERT_GT(std::abs(yaw - yaw0), 0.05);  // the check must see a rotation
+  const Eigen::Vector2d box0 = demo.ObjectPos(0).head<2>(), box = demo.ObjectPos(anchor).head<2>();
+  const Eigen::Vector2d goal(1.5, -0.5);
+
+  // pick_place: the goal is a displacement in the start heading frame.
+  const Eigen::Vector2d target = box0 + Eigen::Rotation2Dd(yaw0) * goal;
+  const Eigen::Vector2d expected = Eigen::Rotation2Dd(-yaw) * (target - box);
+  const Eigen::VectorXd plain = WindowCondition(PickPlace(), goal, demo, anchor);
+  const Eigen::VectorXd with = WindowCondition(PickPlace(), goal, demo, anchor, true);
+  ASSERT_EQ(plain.size(), 8);
+  ASSERT_EQ(with.size(), 10);
+  EXPECT_TRUE(with.head(8).isApprox(plain));
+  EXPECT_NEAR(with(8), expected.x(), 1e-9);
+  EXPECT_NEAR(with(9), expected.y(), 1e-9);
+  // At the first frame nothing is achieved and the heading is the start's: the goal itself.
+  EXPECT_TRUE(WindowCondition(PickPlace(), goal, demo, 0, true).tail<2>().isApprox(goal, 1e-9));
+
+  // push: the goal is where the box ends, in the world.
+  const std::unique_ptr<tasks::Task> push = tasks::LoadTask("push");
+  const Eigen::VectorXd p = WindowCondition(*push, goal, demo, anchor, true);
+  const Eigen::Vector2d world_expected = Eigen::Rotation2Dd(-yaw) * (goal - box);
+  EXPECT_NEAR(p(8), world_expected.x(), 1e-9);
+  EXPECT_NEAR(p(9), world_expected.y(), 1e-9);
+
+  // hand-off: not a planar goal, zeros.
+  const std::unique_ptr<tasks::Task> handoff = tasks::LoadTask("handoff");
+  const Eigen::VectorXd h =
+      WindowCondition(*handoff, Eigen::Vector2d(1.0, 0.4), demo, anchor, true);
+  EXPECT_EQ(h.tail<2>(), Eigen::Vector2d::Zero());
+
+  // A generator with the option takes the longer condition and refuses the shorter one.
+  GeneratorOptions o = TinyOptions();
+  o.remaining_goal = true;
+  o.train.steps = 20;
+  Generator gen(o, Codec(), PickPlace());
+  gen.Train({DemoPart(80)}, PickPlace());
+  const motion::Window w = motion::SegmentClip(DemoPart(80), gen.codec(), o.TrainWindows())[3];
+  const motion::RowMatrix hist = w.features.topRows(o.history);
+  const Eigen::VectorXd c = WindowCondition(PickPlace(), goal, DemoPart(80), w.anchor_frame, true);
+  EXPECT_EQ(gen.SampleWindow(hist, c, 1).rows(), o.history + o.horizon);
+  ExpectError([&] { gen.SampleWindow(hist, c.head(8), 1); }, {"window.remaining_goal"});
+  EXPECT_GT(gen.Generate(PickPlace(), goal, DemoPart(1), 1).frames(), 1);
+}
+
 TEST(Generator, FlatVariantTrains) {
   GeneratorOptions o = TinyOptions(Architecture::kFlat);
   o.train.steps = 150;

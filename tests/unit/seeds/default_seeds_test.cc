@@ -45,9 +45,10 @@ TEST_P(DefaultSeeds, AreValidReachTheirGoalsAndPassTheChecks) {
     EXPECT_DOUBLE_EQ(clip.fps, 50.0);
     ASSERT_TRUE(clip.has_object());
     EXPECT_EQ(clip.frames(), s.clip.frames());
-    // About 5 s: 3 s for a kick, 7.6 s for a 2 m carry at 0.3 m per 0.5 s step (docs/seeds.md).
+    // About 5 s: 3 s for a kick, 7.6 s for a 2 m carry at 0.3 m per 0.5 s step, 8.2 s for a 2 m
+    // push at 0.3 m per 0.7 s step (docs/seeds.md).
     EXPECT_GE(clip.duration(), 2.5);
-    EXPECT_LE(clip.duration(), 8.0);
+    EXPECT_LE(clip.duration(), 8.5);
     EXPECT_EQ(clip.metadata.at("task"), name);
     // The task's own metric on the clip gives the requested goal.
     const Eigen::VectorXd achieved = task->AchievedGoal(clip);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "dart/core/config.h"
@@ -17,31 +18,47 @@
 namespace dart::seeds {
 namespace {
 
-tracking::EvalReport Track(const std::string& task_name, size_t index,
-                           const std::string& tracker_yaml = "") {
+tracking::EvalReport TrackClip(const std::string& task_name, const motion::Clip& clip,
+                               const std::string& tracker_yaml = "") {
   const auto task = tasks::LoadTask(task_name);
-  const std::vector<Seed> seeds = MakeDefaultSeeds(task_name);
-  EXPECT_LT(index, seeds.size());
   // The task's tracker_options under the test's own, as `dart eval` builds it.
-  const auto tracker =
-      tracking::MakeTracker("wbc", *task, Config::Parse(tracker_yaml, "<test>"));
+  const auto tracker = tracking::MakeTracker("wbc", *task, Config::Parse(tracker_yaml, "<test>"));
   const fitness::FitnessFunction fit;
-  return tracking::EvaluateReference(*task, *tracker, seeds.at(index).clip, fit);
+  return tracking::EvaluateReference(*task, *tracker, clip, fit);
 }
 
-// The pushes need the measured hand-box forces as the hands' loads: configs/tasks/push.yaml's
-// tracker_options give them to every command (plain `dart eval` included): the box slides about
-// a metre (the goal's distance), towards the goal.
-TEST(SeedTracking, PushIsTrackedToTheEndWithMeasuredHandForces) {
-  const tracking::EvalReport r = Track("push", 0);
-  EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
-  ASSERT_TRUE(r.errors.has_box);
-  // Measured (docs/seeds.md): the box ends 0.23 m from the reference's, lifted at most 0.03 m,
-  // 0.92 m from where it started; bounds about 30 % off (the lift: 1 cm).
-  EXPECT_LT(r.errors.box_final_error, 0.30);
-  EXPECT_LT(r.errors.box_max_lift, 0.04) << "the box slides, it is not tipped over";
-  const Eigen::Vector2d start(0.5, 0.0);  // configs/tasks/push.yaml seed.origin
-  EXPECT_GT((r.errors.box_final.head<2>() - start).norm(), 0.8);
+tracking::EvalReport Track(const std::string& task_name, size_t index,
+                           const std::string& tracker_yaml = "") {
+  const std::vector<Seed> seeds = MakeDefaultSeeds(task_name);
+  EXPECT_LT(index, seeds.size());
+  return TrackClip(task_name, seeds.at(index).clip, tracker_yaml);
+}
+
+// The pushes (configs/tasks/push.yaml's tracker_options, which every command applies, plain
+// `dart eval` included): the measured hand-box forces as the hands' loads, the palms pressed
+// towards where the reference has the box (`hand_anchor: path`). Issue 18's bar: every default
+// push tracked to the end and ending within 0.2 m of its goal. Measured (docs/seeds.md): 0.098,
+// 0.109, 0.1995 and 0.190 m; the bound is the bar + 10 % (push_02 sits on it). Palms on the box as
+// before (`hand_anchor: reference`, where the box is while it is on the floor), the boxes lag
+// their paths and two of the four fall (push_01, push_03).
+TEST(SeedTracking, EveryPushIsTrackedToTheEndAndEndsNearItsGoal) {
+  const double measured[] = {0.098, 0.109, 0.1995, 0.190};
+  const std::vector<Seed> seeds = MakeDefaultSeeds("push");
+  ASSERT_EQ(seeds.size(), 4U);
+  for (size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i);
+    const tracking::EvalReport r = TrackClip("push", seeds[i].clip);
+    EXPECT_TRUE(r.rollout.completed) << r.rollout.reason;
+    ASSERT_TRUE(r.errors.has_box);
+    ASSERT_EQ(r.achieved_goal.size(), 2);
+    const double to_goal = (r.achieved_goal - seeds[i].goal).norm();
+    std::printf("push_0%zu: the box ends %.4f m from its goal (measured %.4f)\n", i, to_goal,
+                measured[i]);
+    EXPECT_LT(to_goal, 0.22);
+    EXPECT_LT(r.errors.box_max_lift, 0.04) << "the box slides, it is not tipped over";
+  }
+  const tracking::EvalReport before = TrackClip("push", seeds[3].clip, "hand_anchor: reference");
+  EXPECT_FALSE(before.rollout.completed);
 }
 
 // Hand-off: both seeds tracked to the end, the box lifted from the floor towards the goal

@@ -43,9 +43,12 @@ struct TrainReport {
 
 // The conditioning of a window: the goal, the task metric achieved so far (the clip up to and
 // including the anchor frame) and the anchor heading, relative to the clip start and in the
-// world, as cos/sin. Size 2 * goal_dims + 4.
+// world, as cos/sin. Size 2 * goal_dims + 4; with `remaining_goal` (GeneratorOptions) 2 more:
+// goal minus achieved of a planar goal in the anchor's heading frame (zeros for a task whose goal
+// is not planar).
 Eigen::VectorXd WindowCondition(const tasks::Task& task, const Eigen::VectorXd& goal,
-                                const motion::Clip& clip, int anchor_frame);
+                                const motion::Clip& clip, int anchor_frame,
+                                bool remaining_goal = false);
 
 // StopRule::kRest: the frame count at which a clip ends (the end of the first rest of its object
 // after the object moved more than sample.rest_motion from its start), or 0 when it has not

@@ -98,6 +98,10 @@ struct GeneratorOptions {
   SampleOptions sample;
   int history = 10;  // h: history frames each segment is conditioned on (t0 is the last one)
   int horizon = 40;  // H: frames each segment predicts
+  // Append to each window's condition what remains of a planar goal (tasks::PlanarGoal) in the
+  // anchor's heading frame (x forward, y left): the same offset whichever way the robot faces,
+  // and a different one in every window along a clip, where the goal itself is one per clip.
+  bool remaining_goal = false;
   std::string device = "cpu";  // cpu | cuda | auto (cuda when available)
 
   // Reads a generator YAML (all keys optional, defaults above); unknown keys are errors.

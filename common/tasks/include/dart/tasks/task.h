@@ -60,6 +60,12 @@ struct TaskSpec {
   std::map<std::string, std::string> tracker_options;
 };
 
+// How a task's goal lies on the floor, for conditioning on what remains of it: the first two
+// axes are a planar position in the world (push, kick: where the box ends), a planar
+// displacement in the heading frame of the clip's first root pose (pick-and-place), or not a
+// planar quantity (hand-off, none).
+enum class PlanarGoal { kNone, kWorld, kStartHeading };
+
 class Task {
  public:
   explicit Task(TaskSpec spec);
@@ -75,6 +81,9 @@ class Task {
   // a clip of what physics did: root and (for box tasks) object trajectories. Throws
   // dart::Error when the clip lacks what the metric needs.
   virtual Eigen::VectorXd AchievedGoal(const motion::Clip& rollout) const = 0;
+
+  // The frame of the goal's first two axes (PlanarGoal above).
+  virtual PlanarGoal planar_goal() const { return PlanarGoal::kNone; }
 
   // When the task's contacts are expected along a reference (contact_pairs.h).
   ContactSchedule ExpectedContacts(const motion::Clip& reference) const;

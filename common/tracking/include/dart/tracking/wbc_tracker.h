@@ -45,7 +45,9 @@ struct WbcTrackerOptions {
   // Where those places are taken from: "box" (the box where it actually is: a box that slid or
   // dropped is still gripped) or "reference" (the box where the reference has it, while the
   // reference carries it and it is off the floor: hands that carry a sagging or tilting box lift
-  // it back to its reference pose; where the box is otherwise).
+  // it back to its reference pose; where the box is otherwise) or "path" (the box where the
+  // reference has it, always: hands that push a box that lags its reference path press it on
+  // towards where it should be, and leave a box that ran ahead; the pushes').
   std::string hand_anchor = "reference";
   // Correct the reference with the dynamics filter (docs/filter.md) before tracking it; the
   // rollout is still scored against the reference as given. filter_config: a YAML file (under
