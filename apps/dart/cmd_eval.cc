@@ -11,12 +11,14 @@
 #include "cli_checks.h"
 #include "clip_files.h"
 #include "commands.h"
+#include "dart/archive/clip_import.h"
 #include "dart/core/config.h"
 #include "dart/core/error.h"
 #include "dart/core/paths.h"
 #include "dart/fitness/fitness_function.h"
 #include "dart/motion/clip_io.h"
 #include "dart/motion/object_metadata.h"
+#include "dart/render/eval_figure.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/tracker.h"
@@ -26,7 +28,7 @@ namespace dart::cli {
 namespace {
 
 struct EvalArgs {
-  std::string clip, task = "auto", tracker = "wbc", output, fitness_config, tracker_config;
+  std::string clip, task = "auto", tracker = "wbc", output, fitness_config, tracker_config, picture;
   std::vector<double> box_size;
   std::optional<double> box_mass, box_friction;
   int start_frame = 0, max_frames = 0;
@@ -77,6 +79,29 @@ std::string Text(const tracking::EvalReport& r) {
   return out;
 }
 
+// The requested goal: the clip's metadata goal when it has one of the task's size, else what the
+// reference itself achieves.
+void WritePicture(const tasks::Task& task, const std::string& clip_path,
+                  const motion::Clip& reference, const tracking::EvalReport& report,
+                  const std::string& path) {
+  render::EvalFigure f;
+  f.reference = &reference;
+  f.rollout = &report.rollout.rollout;
+  const std::vector<double> meta = archive::MetadataGoal(reference);
+  if (static_cast<int>(meta.size()) == task.dims()) {
+    f.requested_goal = Eigen::Map<const Eigen::VectorXd>(meta.data(), task.dims());
+  } else if (task.has_box() && reference.has_object()) {
+    f.requested_goal = task.AchievedGoal(reference);
+  }
+  f.reached_goal = report.achieved_goal;
+  f.fell = report.rollout.fell;
+  f.title =
+      fmt::format("{} ({}, {}): tracked {:.2f} of {:.2f} s, fitness {:.4g}",
+                  std::filesystem::path(clip_path).filename().string(), report.task, report.tracker,
+                  report.rollout.tracked_duration, reference.duration(), report.fitness.fitness);
+  render::WriteEvalFigure(f, task, path);
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app) {
@@ -97,6 +122,9 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--fitness-config", a->fitness_config,
                   "Fitness YAML (default configs/fitness/default.yaml)");
   cmd->add_option("-o,--output", a->output, "Write the rollout clip (.npz)");
+  cmd->add_option("--picture", a->picture,
+                  "Write a top view (.png): the box's path in the reference and in physics, the "
+                  "requested goal and the goal reached");
   cmd->add_option("--box-size", a->box_size, "Box size x y z (m), overrides task and clip")
       ->expected(3)
       ->check(Between(motion::kMinObjectSize, motion::kMaxObjectSize, "m"));
@@ -111,6 +139,9 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->add_flag("--no-progress", a->no_progress, "No progress bar");
   cmd->callback([a] {
+    if (!a->picture.empty() && std::filesystem::path(a->picture).extension() != ".png") {
+      Fail("--picture {}: a .png file is expected", a->picture);
+    }
     const motion::Clip reference = motion::ReadClip(a->clip);
     const std::unique_ptr<tasks::Task> task = tasks::LoadTask(ClipTask(a->task, reference));
     std::unique_ptr<tracking::Tracker> tracker =
@@ -128,14 +159,17 @@ void AddEvalCommand(CLI::App& app) {
     const tracking::EvalReport report =
         tracking::EvaluateReference(*task, *tracker, reference, fit, options);
     if (!a->output.empty()) motion::WriteClipNpz(report.rollout.rollout, a->output);
+    if (!a->picture.empty()) WritePicture(*task, a->clip, reference, report, a->picture);
     if (a->json) {
       nlohmann::json j = report.ToJson();
       j["clip"] = a->clip;
       if (!a->output.empty()) j["output"] = a->output;
+      if (!a->picture.empty()) j["picture"] = a->picture;
       fmt::print("{}\n", j.dump(2));
     } else {
       fmt::print("{}", Text(report));
       if (!a->output.empty()) fmt::print("rollout written to {}\n", a->output);
+      if (!a->picture.empty()) fmt::print("picture written to {}\n", a->picture);
     }
   });
 }

@@ -8,6 +8,9 @@
 window:
   history: 10
   horizon: 40
+  # The goal left, in the anchor's heading frame, beside the goal (docs/generator.md, "The
+  # remaining goal"): at 9,000 steps G.Err 0.281 -> 0.191 m, success 0.20 -> 0.55.
+  remaining_goal: true
 
 model:
   architecture: dual

@@ -75,6 +75,18 @@ TEST(CliExitCodes, MissingAndBadFilesExitOne) {
 // Every floating-point flag refuses NaN and infinities; flags with a range refuse values
 // outside it. Once `--box-mass nan` and `-3` were ignored (2 kg used, exit 0) and
 // `--box-size nan ...` reached MuJoCo with a message about the robot XML.
+// dart eval --picture: the top view is written beside the report; anything but .png is an error
+// before any work.
+TEST(CliEval, PictureIsWrittenAndItsFormatChecked) {
+  const std::string demo = dart::test_support::DemoNpz().string();
+  fs::remove(Dir() / "top.png");
+  ExpectExit("eval " + demo + " --task pick_place --max-frames 20 --no-progress --picture top.png",
+             0, {"picture written to top.png"});
+  EXPECT_GT(fs::file_size(Dir() / "top.png"), 5000U);
+  ExpectExit("eval " + demo + " --task pick_place --picture top.jpg", 1,
+             {"--picture top.jpg", ".png"});
+}
+
 TEST(CliFlags, NumbersAreCheckedBeforeAnyWork) {
   const std::string demo = dart::test_support::DemoNpz().string();
   for (const std::string flags :

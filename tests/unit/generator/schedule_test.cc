@@ -112,6 +112,10 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   EXPECT_EQ(cpu.model.width, 64);
   EXPECT_GT(cpu.train.steps, 0);
   EXPECT_DOUBLE_EQ(cpu.sample.smooth_sigma, 3.0);
+  EXPECT_TRUE(cpu.remaining_goal);
+  EXPECT_FALSE(GeneratorOptions{}.remaining_goal);
+  // The key survives the checkpoint's YAML.
+  EXPECT_TRUE(GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).remaining_goal);
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
       "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
