@@ -30,6 +30,10 @@ train:
   batch: 16
   lr: 0.001
   lr_schedule: cosine
+  # The left-right mirror image of every clip too (twice the windows, goals mirrored in y): with
+  # the remaining goal, G.Err 0.191 -> 0.149 m on the rollouts, and on the kinematic seeds
+  # (docs/generator.md, "The remaining goal, the kinematic seeds and mirroring").
+  mirror: true
 
 sample:
   max_frames: 1500

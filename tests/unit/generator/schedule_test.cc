@@ -113,6 +113,7 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   EXPECT_GT(cpu.train.steps, 0);
   EXPECT_DOUBLE_EQ(cpu.sample.smooth_sigma, 3.0);
   EXPECT_TRUE(cpu.remaining_goal);
+  EXPECT_TRUE(cpu.train.mirror);
   EXPECT_FALSE(GeneratorOptions{}.remaining_goal);
   // The key survives the checkpoint's YAML.
   EXPECT_TRUE(GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).remaining_goal);
