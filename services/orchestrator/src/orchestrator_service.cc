@@ -209,7 +209,26 @@ void OrchestratorService::SetPhase(Phase phase, const std::string& message) {
   PublishState();
 }
 
+std::string OrchestratorService::StateKey() const {
+  const dispatch::DispatchCounts c = node_->Counts();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fmt::format("{} {} {} {} {} {} {} {} {} {}", static_cast<int>(phase_), paused_,
+                     generation_, iteration_, c.jobs, c.queued, c.assigned, c.awaiting_ack,
+                     c.retired, c.failed);
+}
+
+bool OrchestratorService::StateChanged() const {
+  const std::string key = StateKey();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return key != published_key_;
+}
+
 void OrchestratorService::PublishState() {
+  {
+    const std::string key = StateKey();
+    std::lock_guard<std::mutex> lock(mutex_);
+    published_key_ = key;
+  }
   if (state_writer_ == nullptr) return;
   dart::msg::PipelineState s;
   const dispatch::DispatchCounts counts = node_->Counts();
@@ -269,7 +288,8 @@ bool OrchestratorService::WaitFor(const std::function<bool()>& done, double time
       if (done()) return true;
     }
     if (Since(start) > timeout_s) return false;
-    if (Since(published) >= 1.0) {
+    const double quiet = Since(published);
+    if (quiet >= 1.0 || (quiet >= 0.1 && StateChanged())) {
       PublishState();
       published = SteadyClock::now();
     }

@@ -10,6 +10,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -23,9 +24,12 @@
 #include "dart/archive/archive.h"
 #include "dart/core/child_process.h"
 #include "dart/dds/participant.h"
+#include "dart/dds/pubsub.h"
+#include "dart/dds/topics.h"
 #include "dart/orchestrator/pipeline_watch.h"
 #include "dart/test_support/temp_dir.h"
 #include "dart/test_support/test_domain.h"
+#include "evalPubSubTypes.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -120,7 +124,7 @@ class LoopFaults : public ::testing::Test {
   std::unique_ptr<dart::orchestrator::PipelineWatcher> watcher_;
 };
 
-// One of two evaluators is SIGKILLed while it runs a job of iteration 0: the job goes to the
+// One of two evaluators is SIGKILLed as it is given a job of iteration 0: the job goes to the
 // other one with the next attempt. The archive is SIGKILLed while iteration 1 is evaluated and
 // restarted: the run goes on with what it had stored, and nothing is lost or counted twice.
 TEST_F(LoopFaults, EvaluatorKilledAndArchiveRestartedLoseNothing) {
@@ -132,21 +136,24 @@ TEST_F(LoopFaults, EvaluatorKilledAndArchiveRestartedLoseNothing) {
   p["evaluator-1"] = Serve("evaluator", "evaluator-1", 1);
   p["orchestrator"] = Serve("orchestrator", "orchestrator");
 
-  // evaluator-1 has a job of iteration 0 that it took less than a second ago.
+  // evaluator-1 is SIGKILLed the moment its first job of iteration 0 is on dart/eval/jobs (the
+  // test reads the topic as the evaluator does), before it can have answered: a short job may be
+  // over before the pipeline state shows it in flight.
+  std::atomic<bool> killed{false};
+  const pid_t victim = p["evaluator-1"]->pid();
+  dart::dds::Subscriber<dart::msg::EvalJobPubSubType>::Callbacks cb;
+  cb.on_sample = [&](const dart::msg::EvalJob& job, const dart::dds::fdds::SampleInfo&) {
+    if (job.worker_id() == "ci/evaluator-1" &&
+        job.job_id().to_string().rfind("ci/g0/i0/", 0) == 0 && !killed.exchange(true)) {
+      ::kill(victim, SIGKILL);
+    }
+  };
+  auto jobs = std::make_unique<dart::dds::Subscriber<dart::msg::EvalJobPubSubType>>(
+      participant_, dart::dds::topics::kEvalJobs, dart::dds::TopicClass::kWork, cb);
   const bool busy = WaitForView(
-      *watcher_,
-      [](const PipelineView& v) {
-        if (!Evaluating(v, 0)) return false;
-        for (const auto& w : v.state->workers()) {
-          if (w.worker_id() == "ci/evaluator-1" && w.in_flight() > 0 && w.oldest_job_s() < 1.0) {
-            return true;
-          }
-        }
-        return false;
-      },
-      seconds(400));
+      *watcher_, [&](const PipelineView&) { return killed.load(); }, seconds(400));
   ASSERT_TRUE(busy) << p["orchestrator"]->Log();
-  p["evaluator-1"]->Signal(SIGKILL);
+  jobs.reset();
   EXPECT_EQ(p["evaluator-1"]->Wait(seconds(10)), 128 + SIGKILL);
 
   // The archive dies while iteration 1 is evaluated and comes back.

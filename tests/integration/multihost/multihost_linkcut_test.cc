@@ -1,23 +1,30 @@
-// A network that fails: the loop on three "hosts" (multihost_fixture.h); while eval-b runs a
-// job of iteration 0, its link is taken down (`ip link set ... down`) for 12 s, longer than the
-// participants' 10 s lease. Its job is reassigned and finishes on eval-a; nothing is lost or
-// counted twice; when the link is back, eval-b rejoins the pool (the dispatcher hears it again)
-// and takes jobs of a later iteration (five iterations here: an iteration takes a few seconds,
-// so that some follow the rejoin).
+// A network that fails: the loop on three "hosts" (multihost_fixture.h). While the generator
+// makes iteration 0's candidates, eval-b's link is taken down (`ip link set ... down`) for 12 s,
+// longer than the participants' 10 s lease and the dispatcher's worker lease (8 s here). The
+// dispatcher still counts eval-b as alive when the candidates come, so one job is assigned to a
+// worker that cannot hear it; when eval-b's lease runs out the job is reassigned and finishes on
+// eval-a; nothing is lost or counted twice; when the link is back, eval-b rejoins the pool (the
+// dispatcher hears it again) and takes jobs of a later iteration (five iterations here).
+//
+// Why not cut while eval-b runs a job: a job may last well under a second on a fast machine and
+// the pipeline state comes once a second, so the cut missed the job or came after its result
+// (CI failed so, 2026-12-24); the generation phase lasts seconds and its start is published.
 #include "multihost_fixture.h"
 
 namespace dart::multihost_test {
 namespace {
 
 TEST_F(MultiHost, LinkCutJobsReassignedAndHostRejoins) {
-  ChildProcess& main = Launch("main", {"head", "eval-a", "eval-b"}, {"loop.iterations=5"});
-  const bool busy = WaitForView(
+  ChildProcess& main = Launch("main", {"head", "eval-a", "eval-b"},
+                              {"loop.iterations=5", "dispatcher.worker_lease_s=8"});
+  const bool generating = WaitForView(
       [](const PipelineView& v) {
         const auto* w = Worker(v, "ci/evaluator-1");
-        return Evaluating(v, 0) && w != nullptr && w->in_flight() > 0 && w->oldest_job_s() < 1.0;
+        return v.state && v.state->phase() == PipelinePhase::PHASE_GENERATING &&
+               v.state->iteration() == 0 && w != nullptr && w->alive() && w->in_flight() == 0;
       },
       seconds(600));
-  ASSERT_TRUE(busy) << Logs();
+  ASSERT_TRUE(generating) << Logs();
 
   const auto cut = Clock::now();
   ASSERT_TRUE(cluster_->SetLink("eval-b", false));

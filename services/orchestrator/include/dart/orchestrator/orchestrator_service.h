@@ -14,7 +14,8 @@
 //      restart continues from the last completed step.
 // PipelineCommand pause (nothing new is assigned or started; jobs in flight finish), resume and
 // stop (the run ends at once; what is not completed is redone on the next start). Progress is
-// published on dart/pipeline/state every second.
+// published on dart/pipeline/state on each change of phase or job counts (within 0.2 s, at most
+// 10 a second) and every second.
 #pragma once
 
 #include <atomic>
@@ -70,14 +71,18 @@ class OrchestratorService : public dds::Service {
   void Seed();
   void Iteration(int generation, int iteration);
   uint32_t Train(dart::msg::ModelKind kind, bool fresh, int steps, int generation, int iteration);
-  // Waits (publishing progress every second) until `done` holds; throws Stopped on stop; false
-  // on timeout. Pause holds the wait's caller before new work starts (WaitWhilePaused).
+  // Waits (publishing progress on each change, and every second) until `done` holds; throws
+  // Stopped on stop; false on timeout. Pause holds the wait's caller before new work starts
+  // (WaitWhilePaused).
   bool WaitFor(const std::function<bool()>& done, double timeout_s);
   void WaitWhilePaused();
   void WaitForService(const std::string& kind, double timeout_s);
   void DispatchAll(const std::string& what);  // waits until the node's set is done, clears it
   void SetPhase(dart::msg::PipelinePhase phase, const std::string& message = "");
   void PublishState();
+  // What a subscriber would see change: the phase and the job counts (PublishState stores it).
+  std::string StateKey() const;
+  bool StateChanged() const;         // since the last PublishState
   void SaveProgress(double step_s);  // completed-step bookkeeping + PublishState
   uint64_t NextRequestId();
 
@@ -104,6 +109,7 @@ class OrchestratorService : public dds::Service {
   RunState run_;
   dart::msg::PipelinePhase phase_ = dart::msg::PipelinePhase::PHASE_IDLE;
   std::string message_;
+  std::string published_key_;  // StateKey() at the last PublishState
   int generation_ = 0, iteration_ = 0;
   std::optional<dart::msg::ArchiveStats> stats_seen_;
   std::map<uint64_t, dart::msg::GoalBatch> batches_seen_;
