@@ -349,7 +349,8 @@ void AddEvaluate(CLI::App& group) {
       ->required();
   cmd->add_option("--name", a->name, "Row name (default: the checkpoint's file name)");
   cmd->add_option("--set", a->f.overrides,
-                  "Override a sampling key of the checkpoint, e.g. --set sample.max_frames=600")
+                  "Override a sampling key of the checkpoint (sample.*, diffusion.guidance, "
+                  "diffusion.ddim_steps), e.g. --set sample.max_frames=600")
       ->take_all();
   AddProtocolFlags(*cmd, a->f);
   cmd->callback([a] {
@@ -364,12 +365,16 @@ void AddEvaluate(CLI::App& group) {
     if (!a->f.overrides.empty()) {
       Config cfg = Config::Parse(gen.options().ToYaml(), a->ckpt + " (options)");
       for (const auto& o : a->f.overrides) {
-        if (o.rfind("sample.", 0) != 0) {
-          Fail("--set {}: only sample.* keys can change on a trained checkpoint", o);
+        if (o.rfind("sample.", 0) != 0 && o.rfind("diffusion.guidance=", 0) != 0 &&
+            o.rfind("diffusion.ddim_steps=", 0) != 0) {
+          Fail(
+              "--set {}: only sample.*, diffusion.guidance and diffusion.ddim_steps can change "
+              "on a trained checkpoint",
+              o);
         }
         cfg.ApplyOverride(o);
       }
-      gen.SetSampleOptions(generator::GeneratorOptions::FromConfig(cfg).sample);
+      gen.SetSamplingOptions(generator::GeneratorOptions::FromConfig(cfg));
     }
     std::vector<motion::Clip> seeds;
     if (!a->f.clips.empty()) seeds = ReadClips(a->f.clips);

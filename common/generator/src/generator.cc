@@ -252,6 +252,14 @@ int Generator::goal_dims() const { return impl_->goal_dims; }
 std::string Generator::device() const { return impl_->device.is_cuda() ? "cuda" : "cpu"; }
 int Generator::trained_steps() const { return impl_->steps; }
 void Generator::SetSampleOptions(const SampleOptions& sample) { impl_->options.sample = sample; }
+void Generator::SetSamplingOptions(const GeneratorOptions& options) {
+  GeneratorOptions o = impl_->options;
+  o.sample = options.sample;
+  o.diffusion.guidance = options.diffusion.guidance;
+  o.diffusion.ddim_steps = options.diffusion.ddim_steps;
+  o.Validate();
+  impl_->options = o;
+}
 void Generator::SetTrainSteps(int steps) {
   if (steps < 0) Fail("generator: training steps must be >= 0, got {}", steps);
   impl_->options.train.steps = steps;

@@ -133,6 +133,8 @@ PipelineOptions PipelineOptions::FromConfig(const Config& cfg) {
   }
   const Config trainer = cfg.Section("trainer", /*optional=*/true);
   o.max_per_bin = static_cast<int>(trainer.GetInt("max_per_bin", 4, Range::Between(1, 100000)));
+  o.generator_clips = trainer::ParseClipSource(
+      trainer.GetEnum("generator_clips", {"rollout", "reference"}, "rollout"));
   o.policy_training = ReadPolicyTraining(trainer.Section("policy", /*optional=*/true));
   o.tracker_config = TrackerOptionsText(eval, "tracker_options", o.tracker);
   if (o.tracker_config.empty()) {  // a tracker that needs options (policy: checkpoint) says so

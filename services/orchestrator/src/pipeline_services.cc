@@ -42,6 +42,7 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
          t.run_name = o.run_name;
          t.generator = o.generator;
          t.max_per_bin = o.max_per_bin;
+         t.generator_clips = o.generator_clips;
          t.tracker = o.tracker;
          t.tracker_config = o.tracker_config;
          t.dagger = o.policy_training;

@@ -75,6 +75,14 @@ fs::path SaveVersioned(const fs::path& dir, const std::string& prefix, const std
   return file;
 }
 
+// "4 rollouts", "4 references", "3 references and 1 rollouts" (the last: imported elites).
+std::string ClipsText(const TrainingSet& set) {
+  const int64_t rollouts = static_cast<int64_t>(set.clips.size()) - set.references;
+  if (set.references == 0) return fmt::format("{} rollouts", rollouts);
+  if (rollouts == 0) return fmt::format("{} references", set.references);
+  return fmt::format("{} references and {} rollouts", set.references, rollouts);
+}
+
 }  // namespace
 
 TrainerService::TrainerService(dds::ServiceOptions service, TrainerOptions options)
@@ -175,7 +183,8 @@ void TrainerService::Work() {
 dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequest& request) {
   const std::unique_ptr<tasks::Task> task = tasks::LoadTask(request.task());
   const archive::Archive archive = archive::Archive::Open(report::ArchivePath(options_.run_dir));
-  const TrainingSet set = SelectTrainingSet(archive, task->name(), options_.max_per_bin);
+  const TrainingSet set =
+      SelectTrainingSet(archive, task->name(), options_.max_per_bin, options_.generator_clips);
   const fs::path dir = options_.run_dir / "checkpoints";
   const auto latest = LatestCheckpoint(dir);
   const int steps = std::max<int>(1, static_cast<int>(request.steps()));
@@ -194,9 +203,10 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
     }
     gen->SetTrainSteps(steps);
   }
-  spdlog::info("trainer {}: {} the {} generator on {} rollouts ({} elites in {} bins), {} steps",
-               id(), request.fresh() || !latest ? "pretraining" : "retraining", task->name(),
-               set.clips.size(), set.elites, set.bins, steps);
+  const std::string clips = ClipsText(set);
+  spdlog::info("trainer {}: {} the {} generator on {} ({} elites in {} bins), {} steps", id(),
+               request.fresh() || !latest ? "pretraining" : "retraining", task->name(), clips,
+               set.elites, set.bins, steps);
   const generator::TrainReport report = gen->Train(set.clips, *task);
   const uint32_t version = latest ? latest->first + 1 : 1;
   const fs::path file = SaveVersioned(dir, "generator", ".pt", version,
@@ -204,9 +214,9 @@ dart::msg::ModelUpdate TrainerService::TrainGenerator(const dart::msg::TrainRequ
   dart::msg::ModelUpdate u =
       CheckpointUpdate(dart::msg::ModelKind::MODEL_GENERATOR, version, "dart-generator", file);
   u.note(
-      fmt::format("{} rollouts of {} elites in {} bins (at most {} per bin), {} steps{}, loss "
+      fmt::format("{} of {} elites in {} bins (at most {} per bin), {} steps{}, loss "
                   "{:.4g} -> {:.4g}, {:.1f} s",
-                  set.clips.size(), set.elites, set.bins, options_.max_per_bin, steps,
+                  clips, set.elites, set.bins, options_.max_per_bin, steps,
                   request.fresh() || !latest ? " from scratch"
                                              : " from version " + std::to_string(latest->first),
                   report.first_loss, report.last_loss, report.seconds));

@@ -2,13 +2,24 @@
 
 #include <algorithm>
 #include <map>
+#include <utility>
 
 #include "dart/core/error.h"
 
 namespace dart::trainer {
 
+ClipSource ParseClipSource(const std::string& name) {
+  if (name == "rollout") return ClipSource::kRollout;
+  if (name == "reference") return ClipSource::kReference;
+  Fail("trainer: generator_clips '{}' is not rollout or reference", name);
+}
+
+const char* ClipSourceName(ClipSource source) {
+  return source == ClipSource::kReference ? "reference" : "rollout";
+}
+
 TrainingSet SelectTrainingSet(const archive::Archive& archive, const std::string& task,
-                              int max_per_bin) {
+                              int max_per_bin, ClipSource source) {
   if (max_per_bin < 1) Fail("trainer: max_per_bin {} must be >= 1", max_per_bin);
   std::vector<archive::EliteRow> rows = archive.Elites(archive::EliteFilter::Task(task));
   if (rows.empty()) Fail("trainer: the archive has no elites of task {} to train on", task);
@@ -26,7 +37,10 @@ TrainingSet SelectTrainingSet(const archive::Archive& archive, const std::string
     int& n = taken[e.bin];
     if (n >= max_per_bin) continue;
     ++n;
-    set.clips.push_back(archive.LoadClips(e.id).rollout);
+    archive::EliteClips clips = archive.LoadClips(e.id);
+    const bool reference = source == ClipSource::kReference && clips.has_reference;
+    set.clips.push_back(std::move(reference ? clips.reference : clips.rollout));
+    set.references += reference;
     set.elite_ids.push_back(e.id);
   }
   set.bins = static_cast<int64_t>(taken.size());

@@ -287,6 +287,31 @@ TEST_F(TrainedGenerator, BatchedSamplingMatchesOneWindowAtATime) {
   for (size_t b = 0; b < split.size(); ++b) {
     EXPECT_LT((split[b] - batch[b]).cwiseAbs().maxCoeff(), 1e-4) << "window " << b;
   }
+  // The sampling-time diffusion keys: the guidance of SetSamplingOptions is the one an explicit
+  // `guidance` argument gives, fewer DDIM steps give another sample, and the steps stay within
+  // the trained noise levels.
+  {
+    const GeneratorOptions saved = gen_->options();
+    GeneratorOptions o = saved;
+    o.diffusion.guidance = 0.5;
+    gen_->SetSamplingOptions(o);
+    EXPECT_DOUBLE_EQ(gen_->options().diffusion.guidance, 0.5);
+    const motion::RowMatrix half = gen_->SampleWindow(hists[0], conds[0], seeds[0]);
+    const motion::RowMatrix explicit_half = gen_->SampleWindow(hists[0], conds[0], seeds[0], 0.5);
+    EXPECT_LT((half - explicit_half).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_GT((half - batch[0]).cwiseAbs().maxCoeff(), 1e-3);
+    o.diffusion.guidance = saved.diffusion.guidance;
+    o.diffusion.ddim_steps = 3;
+    gen_->SetSamplingOptions(o);
+    EXPECT_GT((gen_->SampleWindow(hists[0], conds[0], seeds[0]) - batch[0]).cwiseAbs().maxCoeff(),
+              1e-3);
+    o.diffusion.ddim_steps = o.diffusion.train_steps + 1;
+    ExpectError([&] { gen_->SetSamplingOptions(o); }, {"ddim_steps", "must be <="});
+    EXPECT_EQ(gen_->options().diffusion.ddim_steps, 3);  // a rejected change changes nothing
+    gen_->SetSamplingOptions(saved);
+    EXPECT_LT((gen_->SampleWindow(hists[0], conds[0], seeds[0]) - batch[0]).cwiseAbs().maxCoeff(),
+              1e-4);
+  }
   ExpectError([&] { gen_->SampleWindows(hists, conds, {1, 2}); }, {"one condition and one seed"});
   ExpectError([&] { gen_->SampleWindows({History().topRows(2)}, {cond_}, {1}); },
               {"history must be", "(window 0)"});

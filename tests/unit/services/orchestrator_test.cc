@@ -61,6 +61,11 @@ TEST(PipelineOptions, OverridesAndErrors) {
   EXPECT_EQ(o.policy_training.rounds, 2);
   ExpectError([&] { PipelineOptions::Load(ci, {"trainer.policy.set.episode=6"}); }, {"episode"});
   ExpectError([&] { PipelineOptions::Load(ci, {"trainer.policy.round=6"}); }, {"round"});
+  EXPECT_EQ(o.generator_clips, trainer::ClipSource::kRollout);
+  EXPECT_EQ(PipelineOptions::Load(ci, {"trainer.generator_clips=reference"}).generator_clips,
+            trainer::ClipSource::kReference);
+  ExpectError([&] { PipelineOptions::Load(ci, {"trainer.generator_clips=seeds"}); },
+              {"generator_clips", "seeds"});
   ExpectError([&] { PipelineOptions::Load(ci, {"eval.tracker=policy"}); }, {"checkpoint"});
   ExpectError([&] { PipelineOptions::Load(ci, {"seeds.authored=false"}); }, {"no seeds"});
   ExpectError(

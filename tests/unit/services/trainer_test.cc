@@ -24,6 +24,7 @@
 #include "dart/report/run_report.h"
 #include "dart/sim/scene.h"
 #include "dart/tasks/task_registry.h"
+#include "dart/test_support/expect_error.h"
 #include "dart/test_support/shared_data.h"
 #include "dart/test_support/synthetic_clip.h"
 #include "dart/test_support/temp_dir.h"
@@ -82,19 +83,23 @@ bool WaitUntil(F done) {
   return false;
 }
 
-// An archive in `run_dir` with elites carrying the box by each displacement, fitness given.
+// An archive in `run_dir` with elites carrying the box by each displacement, fitness given;
+// with `references`, each elite's reference carries it 10 % further than its rollout.
 void FillArchive(const fs::path& run_dir,
-                 const std::vector<std::tuple<std::string, double, double, double>>& elites) {
+                 const std::vector<std::tuple<std::string, double, double, double>>& elites,
+                 bool references = false) {
   archive::Archive a = archive::Archive::Open(report::ArchivePath(run_dir));
   const auto task = tasks::LoadTask("pick_place");
   const archive::TaskSettings settings = archive::TaskSettings::FromTask(
       *task, curriculum::CurriculumOptions::LoadDefault("pick_place"), 1e-3);
   archive::StoreTaskSettings(a, settings);
-  std::vector<motion::Clip> clips;
+  std::vector<motion::Clip> clips, refs;
   clips.reserve(elites.size());
+  refs.reserve(elites.size());
   std::vector<archive::Entry> entries;
   for (const auto& [id, fitness, dx, dy] : elites) {
     clips.push_back(Carry(dx, dy));
+    refs.push_back(Carry(1.1 * dx, 1.1 * dy));
     archive::Entry e;
     e.result.job_id = id;
     e.result.task = "pick_place";
@@ -103,7 +108,8 @@ void FillArchive(const fs::path& run_dir,
     const Eigen::VectorXd g = task->AchievedGoal(clips.back());
     e.result.achieved_goal = {g(0), g(1)};
     archive::ApplyEliteRule(settings.Grid(), 1e-3, e.result);
-    e.rollout = e.reference = &clips.back();
+    e.rollout = &clips.back();
+    e.reference = references ? &refs.back() : &clips.back();
     entries.push_back(e);
   }
   a.InsertBatch(entries);
@@ -131,6 +137,29 @@ TEST(TrainingSet, AtMostMaxPerBinTheFittestFirst) {
   }
   EXPECT_EQ(chosen, (std::set<std::string>{"b", "e", "f"}));
   EXPECT_THROW(SelectTrainingSet(a, "kick", 2), Error);
+}
+
+TEST(TrainingSet, ReferencesOrRolloutsOfTheSameElites) {
+  const auto dir = test_support::MakeTempDir("trainer_refs");
+  FillArchive(dir, {{"a", 0.3, 1.0, 0.0}, {"b", 0.2, 0.5, -0.5}}, /*references=*/true);
+  const archive::Archive a = archive::Archive::Open(report::ArchivePath(dir));
+  const auto task = tasks::LoadTask("pick_place");
+  const TrainingSet rollouts = SelectTrainingSet(a, "pick_place", 4, ClipSource::kRollout);
+  const TrainingSet refs = SelectTrainingSet(a, "pick_place", 4, ClipSource::kReference);
+  ASSERT_EQ(rollouts.clips.size(), 2u);
+  ASSERT_EQ(refs.clips.size(), 2u);
+  EXPECT_EQ(rollouts.references, 0);
+  EXPECT_EQ(refs.references, 2);
+  EXPECT_EQ(refs.elite_ids, rollouts.elite_ids);
+  for (size_t i = 0; i < 2; ++i) {
+    const Eigen::VectorXd r = task->AchievedGoal(rollouts.clips[i]);
+    const Eigen::VectorXd f = task->AchievedGoal(refs.clips[i]);
+    EXPECT_NEAR(f.head(2).norm(), 1.1 * r.head(2).norm(), 1e-3) << i;
+  }
+  EXPECT_EQ(ParseClipSource("reference"), ClipSource::kReference);
+  EXPECT_STREQ(ClipSourceName(ClipSource::kRollout), "rollout");
+  test_support::ExpectError([] { ParseClipSource("rollouts"); },
+                            {"generator_clips 'rollouts'", "rollout or reference"});
 }
 
 TEST(Checkpoints, TheLatestIsTheHighestVersion) {

@@ -83,6 +83,9 @@ class Generator {
   int trained_steps() const;   // optimiser steps so far (over all Train calls)
   // Length limit and goal test of Generate (the rest of the options are fixed by the weights).
   void SetSampleOptions(const SampleOptions& sample);
+  // Everything of `options` that acts only at sampling time: sample.*, diffusion.guidance and
+  // diffusion.ddim_steps (the number of DDIM steps, within the trained noise levels).
+  void SetSamplingOptions(const GeneratorOptions& options);
   // Steps of the next Train calls (e.g. continuing a loaded checkpoint).
   void SetTrainSteps(int steps);
 

@@ -13,6 +13,7 @@
 #include "dart/generator/options.h"
 #include "dart/motion/resample.h"
 #include "dart/policy_train/dagger.h"
+#include "dart/trainer/training_set.h"
 
 namespace dart::orchestrator {
 
@@ -53,6 +54,8 @@ struct PipelineOptions {
   int train_steps = 50;     // per iteration, warm started; 0: no retraining (the baseline)
   int generator_batch = 8;  // candidates per batched generation
   int max_per_bin = 4;      // training set balancing
+  // Which clip of each elite the generator learns from: its rollout (the paper) or its reference.
+  trainer::ClipSource generator_clips = trainer::ClipSource::kRollout;
   // The tracker step of each generation with the `policy` tracker (trainer.policy): DAgger
   // rounds warm started from the latest policy, on the training set's rollouts.
   policy_train::DaggerOptions policy_training;

@@ -31,6 +31,7 @@
 #include "dart/dds/service.h"
 #include "dart/generator/options.h"
 #include "dart/policy_train/dagger.h"
+#include "dart/trainer/training_set.h"
 #include "modelPubSubTypes.h"
 
 namespace dart::trainer {
@@ -38,11 +39,12 @@ namespace dart::trainer {
 struct TrainerOptions {
   std::filesystem::path run_dir;  // archive.sqlite (read), checkpoints/ (written)
   std::string run_name;
-  generator::GeneratorOptions generator;  // of a fresh generator (pretraining)
-  int max_per_bin = 4;                    // per-bin balancing of the training set
-  std::string tracker = "wbc";            // the tracker the run uses
-  std::string tracker_config;             // its options (YAML): `checkpoint:` for `policy`
-  policy_train::DaggerOptions dagger;     // the policy's retraining (rounds per tracker step)
+  generator::GeneratorOptions generator;              // of a fresh generator (pretraining)
+  int max_per_bin = 4;                                // per-bin balancing of the training set
+  ClipSource generator_clips = ClipSource::kRollout;  // which clip of an elite the generator learns
+  std::string tracker = "wbc";                        // the tracker the run uses
+  std::string tracker_config;          // its options (YAML): `checkpoint:` for `policy`
+  policy_train::DaggerOptions dagger;  // the policy's retraining (rounds per tracker step)
 };
 
 // <dir>/<prefix>_v<N><ext> with the highest N, or nullopt (generator_v3.pt, policy_v2.npz).

@@ -1,10 +1,13 @@
-// What the trainer trains the generator on (Algorithm 1, lines 9 and 14): the elites' physics
-// rollouts (the archive's E holds the rollouts, which is how kinematic seeds become dynamically
-// feasible data), each labelled by the generator with the goal it achieved, balanced per bin: at
-// most `max_per_bin` elites of a bin, the fittest first, so that the crowded bins around the
-// seeds do not drown the few elites of the frontier.
+// What the trainer trains the generator on (Algorithm 1, lines 9 and 14): the elites' clips, each
+// labelled by the generator with the goal it achieves, balanced per bin: at most `max_per_bin`
+// elites of a bin, the fittest first, so that the crowded bins around the seeds do not drown the
+// few elites of the frontier. Which clip of an elite (`ClipSource`): its physics rollout (the
+// paper's E holds the rollouts, how kinematic seeds become dynamically feasible data) or the
+// reference that the tracker followed to it (an elite without one, an imported clip, gives its
+// rollout): docs/pipeline.md, "What the trainer learns from", has why both exist.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "dart/archive/archive.h"
@@ -12,15 +15,20 @@
 
 namespace dart::trainer {
 
+enum class ClipSource { kRollout, kReference };
+ClipSource ParseClipSource(const std::string& name);  // "rollout" | "reference"
+const char* ClipSourceName(ClipSource source);
+
 struct TrainingSet {
-  std::vector<motion::Clip> clips;  // the rollouts, in (bin, fitness desc, id) order
+  std::vector<motion::Clip> clips;  // in (bin, fitness desc, id) order
   std::vector<int64_t> elite_ids;
-  int64_t elites = 0;  // elites of the task in the archive
-  int64_t bins = 0;    // bins they occupy
+  int64_t references = 0;  // clips that are references (the rest are rollouts)
+  int64_t elites = 0;      // elites of the task in the archive
+  int64_t bins = 0;        // bins they occupy
 };
 
 // Throws dart::Error when the task has no elites.
 TrainingSet SelectTrainingSet(const archive::Archive& archive, const std::string& task,
-                              int max_per_bin);
+                              int max_per_bin, ClipSource source = ClipSource::kRollout);
 
 }  // namespace dart::trainer
