@@ -8,6 +8,7 @@
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/dds/topics.h"
+#include "dart/generator/allocator.h"
 #include "dart/tasks/task_registry.h"
 #include "dart/wire/clip_message.h"
 #include "dart/wire/model_message.h"
@@ -26,6 +27,7 @@ uint64_t CandidateSeed(uint64_t seed, const std::string& job_id) {
 
 GeneratorService::GeneratorService(dds::ServiceOptions service, GeneratorServiceOptions options)
     : Service(std::move(service)), options_(std::move(options)) {
+  generator::TuneMallocForTensors();  // as the trainer does (docs/generator.md "Speed")
   if (options_.batch < 1 || options_.batch > 4096) {
     Fail("generator service {}: batch {} must be in [1, 4096]", id(), options_.batch);
   }

@@ -11,6 +11,7 @@
 #include "dart/core/error.h"
 #include "dart/core/log.h"
 #include "dart/dds/topics.h"
+#include "dart/generator/allocator.h"
 #include "dart/generator/generator.h"
 #include "dart/motion/features.h"
 #include "dart/policy/mlp_policy.h"
@@ -89,6 +90,10 @@ TrainerService::TrainerService(dds::ServiceOptions service, TrainerOptions optio
     : Service(std::move(service)), options_(std::move(options)) {
   if (options_.max_per_bin < 1) Fail("trainer {}: max_per_bin must be >= 1", id());
   options_.generator.Validate();
+  // The allocator settings of the generator commands (docs/generator.md "Speed"), for the
+  // process this trainer trains in; before its first tensor.
+  const std::string malloc = generator::TuneMallocForTensors();
+  if (!malloc.empty()) spdlog::debug("trainer {}: malloc {}", id(), malloc);
 }
 
 TrainerService::~TrainerService() { Shutdown(); }
