@@ -1,6 +1,6 @@
 # The main job (`dart run`, README): the loop of Algorithm 1 on pick-and-place from the project's
-# own four authored seeds, meant for about 15 minutes on 2 cores (measured: 25 min on a loaded
-# 2-core machine, 608 s of CPU time; docs/pipeline.md). docs/configuration.md documents every key; `dart run --set key=value` overrides
+# own four authored seeds, meant for about 15 minutes on 2 cores (docs/pipeline.md, "The main
+# job, timed"). docs/configuration.md documents every key; `dart run --set key=value` overrides
 # one.
 run:
   name: pick_place
@@ -20,23 +20,22 @@ loop:
   seed: 1
 
 generator:
-  config: generator/default.yaml
-  set:                       # a small network for a CPU (docs/generator.md, "Speed")
-    model.width: 64
-    model.heads: 4
-    model.global_layers: 2
-    model.local_layers: 2
-    train.batch: 16
-    train.lr: 0.001
+  # The cpu profile (issue 16: the remaining goal, mirroring, cosine lr; docs/generator.md), whose
+  # clips survive physics: pretrained 3,000 steps, 10 of its first 12 candidates were tracked to
+  # the end (docs/pipeline.md, "What the trainer learns from").
+  config: generator/cpu.yaml
+  set:
     train.log_every: 20
-    sample.smooth_sigma: 3   # low-pass of each candidate: tracked 1.5-2.1 s on average, not 0.1-0.6 s (docs/pipeline.md)
-  pretrain_steps: 300
+  pretrain_steps: 3000
   steps_per_iteration: 60
   batch: 8
   max_frames: 500            # 10 s at 50 fps
 
 trainer:
   max_per_bin: 4
+  # The references the elites were tracked from, not their rollouts: rollout-learnt clips fall
+  # (docs/pipeline.md, "What the trainer learns from").
+  generator_clips: reference
 
 eval:
   tracker: wbc

@@ -27,6 +27,17 @@ TEST(PipelineOptions, ReadsTheShippedConfigurations) {
   EXPECT_EQ(ci.generator.history, 10);      // the rest as that file says
   EXPECT_EQ(ci.generator.sample.max_frames, 200);
   EXPECT_EQ(ci.run_dir, std::filesystem::path("runs") / "ci");
+  // The main job: the cpu generator profile, learning from the elites' references.
+  const PipelineOptions def =
+      PipelineOptions::Load(ConfigPath("pipeline/default.yaml").string(), {});
+  EXPECT_EQ(def.task, "pick_place");
+  EXPECT_EQ(def.generator.model.width, 64);  // generator/cpu.yaml
+  EXPECT_TRUE(def.generator.remaining_goal);
+  EXPECT_TRUE(def.generator.train.mirror);
+  EXPECT_EQ(def.pretrain_steps, 3000);
+  EXPECT_EQ(def.generator.sample.max_frames, 500);
+  EXPECT_EQ(def.generator_clips, trainer::ClipSource::kReference);
+  EXPECT_EQ(ci.generator_clips, trainer::ClipSource::kRollout);
   // The paper's settings: g = 4, k = 10, N_sampled = 3,000.
   const PipelineOptions paper =
       PipelineOptions::Load(ConfigPath("pipeline/paper.yaml").string(), {"task=push"});
