@@ -196,7 +196,7 @@ void BM_Pool(benchmark::State& state) {
   state.counters["ratio_1p"] = rs_1 / rs_e;
   state.counters["ratio_2p"] = rs_2 / rs_1;
 }
-BENCHMARK(BM_Pool)->Arg(3)->Arg(8)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Pool)->Arg(3)->Arg(8)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 // The generator checkpoint the service loads: $DART_POOL_BENCH_GENERATOR (e.g. a run's
 // checkpoints/generator_v1.pt, its pretraining), else the configuration's network trained here
