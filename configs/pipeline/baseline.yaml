@@ -22,16 +22,10 @@ loop:                        # one draw of as many candidates as default.yaml's 
   seed: 1
 
 generator:
-  config: generator/default.yaml
-  set:                       # a small network for a CPU (docs/generator.md, "Speed")
-    model.width: 64
-    model.heads: 4
-    model.global_layers: 2
-    model.local_layers: 2
-    train.batch: 16
-    train.lr: 0.001
+  config: generator/cpu.yaml  # as default.yaml: the cpu profile, pretrained 3,000 steps
+  set:
     train.log_every: 20
-  pretrain_steps: 300
+  pretrain_steps: 3000
   steps_per_iteration: 0     # no retraining: the generator is trained once, on the seeds
   batch: 8
   max_frames: 500            # 10 s at 50 fps
@@ -40,6 +34,7 @@ curriculum: curriculum/uniform.yaml   # goals over the whole goal space, every b
 
 trainer:
   max_per_bin: 4
+  generator_clips: reference  # as default.yaml (the pretraining on the seed elites' references)
 
 eval:
   tracker: wbc

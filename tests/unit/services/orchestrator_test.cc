@@ -13,7 +13,8 @@ namespace {
 using test_support::ExpectError;
 
 TEST(PipelineOptions, ReadsTheShippedConfigurations) {
-  for (const char* file : {"pipeline/ci.yaml", "pipeline/default.yaml", "pipeline/paper.yaml"}) {
+  for (const char* file : {"pipeline/ci.yaml", "pipeline/default.yaml", "pipeline/paper.yaml",
+                           "pipeline/baseline.yaml", "pipeline/baseline_ci.yaml"}) {
     const PipelineOptions o = PipelineOptions::Load(ConfigPath(file).string(), {});
     EXPECT_FALSE(o.run_name.empty()) << file;
     EXPECT_TRUE(o.authored_seeds) << file;
