@@ -365,8 +365,7 @@ void AddEvaluate(CLI::App& group) {
     if (!a->f.overrides.empty()) {
       Config cfg = Config::Parse(gen.options().ToYaml(), a->ckpt + " (options)");
       for (const auto& o : a->f.overrides) {
-        if (o.rfind("sample.", 0) != 0 && o.rfind("diffusion.guidance=", 0) != 0 &&
-            o.rfind("diffusion.ddim_steps=", 0) != 0) {
+        if (!generator::Generator::IsSamplingOverride(o)) {
           Fail(
               "--set {}: only sample.*, diffusion.guidance and diffusion.ddim_steps can change "
               "on a trained checkpoint",

@@ -193,6 +193,11 @@ void Generator::SetSamplingOptions(const GeneratorOptions& options) {
   o.Validate();
   impl_->options = o;
 }
+bool Generator::IsSamplingOverride(const std::string& override_text) {
+  return override_text.rfind("sample.", 0) == 0 ||
+         override_text.rfind("diffusion.guidance=", 0) == 0 ||
+         override_text.rfind("diffusion.ddim_steps=", 0) == 0;
+}
 void Generator::SetTrainSteps(int steps) {
   if (steps < 0) Fail("generator: training steps must be >= 0, got {}", steps);
   impl_->options.train.steps = steps;

@@ -14,10 +14,6 @@ ClipSource ParseClipSource(const std::string& name) {
   Fail("trainer: generator_clips '{}' is not rollout or reference", name);
 }
 
-const char* ClipSourceName(ClipSource source) {
-  return source == ClipSource::kReference ? "reference" : "rollout";
-}
-
 TrainingSet SelectTrainingSet(const archive::Archive& archive, const std::string& task,
                               int max_per_bin, ClipSource source) {
   if (max_per_bin < 1) Fail("trainer: max_per_bin {} must be >= 1", max_per_bin);

@@ -309,6 +309,10 @@ TEST_F(TrainedGenerator, BatchedSamplingMatchesOneWindowAtATime) {
     ExpectError([&] { gen_->SetSamplingOptions(o); }, {"ddim_steps", "must be <="});
     EXPECT_EQ(gen_->options().diffusion.ddim_steps, 3);  // a rejected change changes nothing
     gen_->SetSamplingOptions(saved);
+    EXPECT_TRUE(Generator::IsSamplingOverride("diffusion.guidance=1.5"));
+    EXPECT_TRUE(Generator::IsSamplingOverride("sample.max_frames=600"));
+    EXPECT_FALSE(Generator::IsSamplingOverride("diffusion.unmask_prob=0"));
+    EXPECT_FALSE(Generator::IsSamplingOverride("train.lr=0.1"));
     EXPECT_LT((gen_->SampleWindow(hists[0], conds[0], seeds[0]) - batch[0]).cwiseAbs().maxCoeff(),
               1e-4);
   }

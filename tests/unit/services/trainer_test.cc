@@ -157,7 +157,6 @@ TEST(TrainingSet, ReferencesOrRolloutsOfTheSameElites) {
     EXPECT_NEAR(f.head(2).norm(), 1.1 * r.head(2).norm(), 1e-3) << i;
   }
   EXPECT_EQ(ParseClipSource("reference"), ClipSource::kReference);
-  EXPECT_STREQ(ClipSourceName(ClipSource::kRollout), "rollout");
   test_support::ExpectError([] { ParseClipSource("rollouts"); },
                             {"generator_clips 'rollouts'", "rollout or reference"});
 }

@@ -86,6 +86,8 @@ class Generator {
   // Everything of `options` that acts only at sampling time: sample.*, diffusion.guidance and
   // diffusion.ddim_steps (the number of DDIM steps, within the trained noise levels).
   void SetSamplingOptions(const GeneratorOptions& options);
+  // Whether a `key=value` override names one of those keys (what a trained checkpoint can change).
+  static bool IsSamplingOverride(const std::string& override_text);
   // Steps of the next Train calls (e.g. continuing a loaded checkpoint).
   void SetTrainSteps(int steps);
 

@@ -17,7 +17,6 @@ namespace dart::trainer {
 
 enum class ClipSource { kRollout, kReference };
 ClipSource ParseClipSource(const std::string& name);  // "rollout" | "reference"
-const char* ClipSourceName(ClipSource source);
 
 struct TrainingSet {
   std::vector<motion::Clip> clips;  // in (bin, fitness desc, id) order
