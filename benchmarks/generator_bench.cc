@@ -11,17 +11,22 @@
 // shared demo. Skips when the demo is not there. `peak_rss_MB`: the process's peak resident
 // memory after each benchmark (training runs first). 5 repetitions; read the medians.
 //
+// With the generator commands' malloc settings (generator::TuneMallocForTensors; set
+// DART_BENCH_DEFAULT_MALLOC=1 for glibc's defaults).
+//
 //   build/release/benchmarks/generator_bench
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "bench_clock.h"
 #include "dart/core/paths.h"
+#include "dart/generator/allocator.h"
 #include "dart/generator/generator.h"
 #include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
@@ -163,4 +168,9 @@ BENCHMARK(BM_SampleDdim10)
 
 }  // namespace
 
-int main(int argc, char** argv) { return dart::bench::RunBenchmarks(argc, argv); }
+// The malloc settings the generator commands and services run with (docs/generator.md, "Speed");
+// DART_BENCH_DEFAULT_MALLOC=1 leaves glibc's defaults, for comparison.
+int main(int argc, char** argv) {
+  if (std::getenv("DART_BENCH_DEFAULT_MALLOC") == nullptr) gen::TuneMallocForTensors();
+  return dart::bench::RunBenchmarks(argc, argv);
+}

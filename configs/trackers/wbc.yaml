@@ -43,6 +43,8 @@ kd_scale: 1.0            # x the joint table's kd (<= 1.5: explicit damping limi
 tau_limit: 1.0           # feed-forward torque limit, fraction of each joint's effort limit
 feed_forward: true       # false: PD only (for comparison)
 anchor_to_feet: true     # the reference CoM follows the actual stance soles (foot placement drift)
+contact_fallback: true   # no reference stance sole on the floor: the soles on the floor in physics
+                         # are the contacts (else the QP swings the arms to reach the base targets)
 
 # Contacts: 4 sole corners per stance foot, each with a friction pyramid.
 contact_height: 0.02     # m, a stance sole counts when its lowest corner is below this

@@ -75,6 +75,7 @@ WbcOptions WbcOptions::FromConfig(const Config& section) {
   o.feed_forward = section.GetBool("feed_forward", o.feed_forward);
 
   o.anchor_to_feet = section.GetBool("anchor_to_feet", o.anchor_to_feet);
+  o.contact_fallback = section.GetBool("contact_fallback", o.contact_fallback);
   o.contact.mu = section.GetDouble("mu", o.contact.mu, Range::Between(0.05, 2.0));
   o.contact.edges =
       static_cast<int>(section.GetInt("edges", o.contact.edges, Range::Between(3, 16)));
@@ -235,27 +236,33 @@ WbcOutput WholeBodyController::Compute(const mjData* state, const WbcReference& 
     out.com_vel = jc * qv;
   }
 
-  // 1. Contacts at the stance soles' corners.
+  // 1. Contacts at the stance soles' corners (a sole counts when its lowest corner is on the
+  // floor).
   std::vector<ContactPoint> points;
   std::array<Eigen::Vector3d, 4> corners;
-  for (int side = 0; side < 2; ++side) {
-    const bool stance = side == 0 ? ref.left_stance : ref.right_stance;
-    if (!stance) continue;
+  auto add_sole = [&](int side, double regularisation) {
     const int body = side == 0 ? left_foot_ : right_foot_;
     SoleCorners(body, corners);
     double lowest = corners[0].z();
     for (const auto& c : corners) lowest = std::min(lowest, c.z());
-    if (lowest > options_.contact_height) continue;
+    if (lowest > options_.contact_height) return;
     (side == 0 ? out.left_contact : out.right_contact) = true;
-    const double load = std::clamp(side == 0 ? ref.left_load : ref.right_load, 0.0, 1.0);
-    const double u = (1.0 - load) / std::max(load, 0.05);
     for (const auto& c : corners) {
       ContactPoint p;
       p.position = c;
-      p.regularisation = options_.unload_penalty * u * u;
+      p.regularisation = regularisation;
       p.jacobian = PointJacobian(c, body);
       points.push_back(std::move(p));
     }
+  };
+  for (int side = 0; side < 2; ++side) {
+    if (!(side == 0 ? ref.left_stance : ref.right_stance)) continue;
+    const double load = std::clamp(side == 0 ? ref.left_load : ref.right_load, 0.0, 1.0);
+    const double u = (1.0 - load) / std::max(load, 0.05);
+    add_sole(side, options_.unload_penalty * u * u);
+  }
+  if (points.empty() && options_.contact_fallback) {
+    for (int side = 0; side < 2; ++side) add_sole(side, 0.0);
   }
   out.contact_points = static_cast<int>(points.size());
   balance::Polygon support;

@@ -396,6 +396,8 @@ nlohmann::json WbcTracker::Diagnostics() const {
   double sum_f = 0, max_f = 0, sum_m = 0, max_m = 0, max_com = 0, max_sat = 0, max_hand = 0;
   int no_contact = 0, loaded = 0, sat_joint = -1, saturated_steps = 0;
   std::vector<double> com_err, res_f, res_m, com_fwd, com_left, cp_fwd, cp_left, hand_err;
+  std::vector<double> sat;
+  std::vector<int> sat_j;
   std::vector<int> feet, stance, clamped;
   for (const WbcStepLog& e : log_) {
     sum_f += e.residual_force;
@@ -412,6 +414,8 @@ nlohmann::json WbcTracker::Diagnostics() const {
     loaded += e.hand_load ? 1 : 0;
     com_err.push_back(e.com_error);
     hand_err.push_back(e.hand_error);
+    sat.push_back(e.ff_saturation);
+    sat_j.push_back(e.ff_saturation_joint);
     max_hand = std::max(max_hand, e.hand_error);
     com_fwd.push_back(e.com_error_heading.x());
     com_left.push_back(e.com_error_heading.y());
@@ -450,7 +454,9 @@ nlohmann::json WbcTracker::Diagnostics() const {
                    {"capture_point_error_forward_m", cp_fwd},
                    {"capture_point_error_left_m", cp_left},
                    {"zmp_clamped", clamped},
-                   {"hand_error_m", hand_err}};
+                   {"hand_error_m", hand_err},
+                   {"feed_forward_saturation", sat},
+                   {"feed_forward_saturation_joint", sat_j}};
   return j;
 }
 

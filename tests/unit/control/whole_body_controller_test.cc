@@ -96,5 +96,37 @@ TEST(WholeBodyController, OptionsFromYamlAndBadKeys) {
   EXPECT_THROW(WbcOptions::FromConfig(Config::Parse("mu: -1\n", "test.yaml")), Error);
 }
 
+// A reference with no stance sole while both soles are on the floor (the next stance foot has not
+// touched down yet): with contact_fallback (the default) the soles on the floor carry the robot;
+// without it the QP has no contact and its forces are none.
+TEST(WholeBodyController, SolesOnTheFloorCarryTheRobotWhenTheReferenceHasNoStance) {
+  sim::SceneOptions so;
+  so.with_box = false;
+  sim::Scene scene(so);
+  for (const bool fallback : {true, false}) {
+    WbcOptions options;
+    options.contact_fallback = fallback;
+    WholeBodyController wbc(scene.model(), scene.joints(), options);
+    WbcReference ref = DefaultReference(scene, wbc);
+    ref.left_stance = ref.right_stance = false;
+    const WbcOutput out = wbc.Compute(scene.data(), ref);
+    if (fallback) {
+      EXPECT_EQ(out.contact_points, 8);
+      EXPECT_TRUE(out.left_contact && out.right_contact);
+      EXPECT_NEAR(out.contacts.total_force.z(), 33.34 * 9.81, 30.0);
+    } else {
+      EXPECT_EQ(out.contact_points, 0);
+      EXPECT_NEAR(out.contacts.total_force.norm(), 0.0, 1e-9);
+    }
+  }
+  // A lifted sole is not used: only a sole on the floor becomes a contact.
+  WbcOptions options;
+  WholeBodyController wbc(scene.model(), scene.joints(), options);
+  WbcReference ref = DefaultReference(scene, wbc);
+  ref.left_stance = ref.right_stance = false;
+  scene.mutable_data()->qpos[scene.ids().root_qpos + 2] += 0.1;  // the whole robot 10 cm up
+  EXPECT_EQ(wbc.Compute(scene.data(), ref).contact_points, 0);
+}
+
 }  // namespace
 }  // namespace dart::control

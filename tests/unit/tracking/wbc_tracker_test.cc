@@ -16,6 +16,7 @@
 #include "dart/tracking/evaluation.h"
 #include "dart/tracking/playback_tracker.h"
 #include "dart/tracking/rollout.h"
+#include "dart/tracking/tracker.h"
 #include "test_clips.h"
 
 namespace dart::tracking {
@@ -128,6 +129,7 @@ TEST(WbcTracker, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(a.contact.joint_weight, b.contact.joint_weight);
   EXPECT_EQ(a.feed_forward, b.feed_forward);
   EXPECT_EQ(a.anchor_to_feet, b.anchor_to_feet);
+  EXPECT_EQ(a.contact_fallback, b.contact_fallback);
   EXPECT_EQ(a.contact.mu, b.contact.mu);
   EXPECT_EQ(a.contact.edges, b.contact.edges);
   EXPECT_EQ(a.contact.regularisation, b.contact.regularisation);
@@ -263,7 +265,8 @@ TEST(WbcTracker, TracksTheDemoToTheEndCarryingTheBox) {
 }
 
 // The bar: the first 10 s of the LAFAN1 walk in ../shared, filtered and tracked to the end
-// without a fall (PD playback falls after 0.92 s).
+// without a fall (PD playback falls after 0.92 s), by the wbc tracker as the task `none` has it
+// (configs/tasks/none.yaml's tracker options, as plain `dart eval --task none`).
 TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   motion::ImportOptions io;
   io.start_s = 0.0;
@@ -271,33 +274,38 @@ TEST(WbcTracker, TracksTheFirstTenSecondsOfTheLafanWalk) {
   const motion::Clip walk = motion::ImportClip(test_support::LafanWalkCsv(), io);
   const auto task = tasks::LoadTask("none");
   const fitness::FitnessFunction fit;
-  WbcTracker wbc;
-  const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
+  const std::unique_ptr<Tracker> wbc = MakeTracker("wbc", *task);
+  const EvalReport report = EvaluateReference(*task, *wbc, walk, fit);
   EXPECT_TRUE(report.rollout.completed) << report.rollout.reason;
   EXPECT_FALSE(report.rollout.fell);
-  // Measured 4.20 cm mean and fitness 0.139 (docs/control.md).
+  // Measured 4.17 cm mean and fitness 0.122 (docs/control.md).
   EXPECT_LT(Measured("lafan0 pelvis_mean", report.errors.pelvis_mean), 0.054);
-  EXPECT_NEAR(Measured("lafan0 fitness", report.fitness.fitness), 0.137, 0.04);
+  EXPECT_NEAR(Measured("lafan0 fitness", report.fitness.fitness), 0.122, 0.04);
 }
 
-// Other walks of the same kind: later 10 s windows of the same LAFAN1 walk (faster, longer steps,
-// turns on a pivoting stance foot) are tracked to the end as well. Of the 13 windows 0-120 s, 8
-// complete; the two with flight phases (110-130 s, a jog) and three others fall (docs/control.md).
+// Taking over a motion in progress: 10 s windows of the same walk that start mid-stride (faster,
+// longer steps, turns on a pivoting stance foot, long single supports) are tracked to the end as
+// well. Of its 27 windows without flight frames (starts 0, 5, ... 100 and 200 ... 225 s), 24
+// complete (35-45, 100-110 and 200-210 s fall; docs/control.md); this sample is five that fell
+// before the task's tracker options and the contact fallback (5, 30, 40, 95, 205 s) and three that
+// did not (10, 60, 80 s).
 TEST(WbcTracker, TracksLaterWindowsOfTheLafanWalk) {
   const auto task = tasks::LoadTask("none");
   const fitness::FitnessFunction fit;
-  // Measured pelvis mean errors: 7.5, 12.8 and 8.3 cm (the stepping strategy lets the robot
-  // drift from the mocap's path); bounds +30 %.
-  const std::map<double, double> bound = {{10.0, 0.098}, {80.0, 0.166}, {60.0, 0.108}};
-  for (const double start : {10.0, 80.0, 60.0}) {
+  // Measured pelvis mean errors (cm): 5.9, 5.8, 5.2, 9.4, 5.2, 12.9, 5.8, 6.5 (the stepping
+  // strategy lets the robot drift from the mocap's path); bounds +30 %.
+  const std::map<double, double> bound = {{5.0, 0.077},  {10.0, 0.076}, {30.0, 0.068},
+                                          {40.0, 0.123}, {60.0, 0.068}, {80.0, 0.168},
+                                          {95.0, 0.076}, {205.0, 0.085}};
+  for (const auto& [start, max_pelvis] : bound) {
     motion::ImportOptions io;
     io.start_s = start;
     io.end_s = start + 10.0;
     const motion::Clip walk = motion::ImportClip(test_support::LafanWalkCsv(), io);
-    WbcTracker wbc;
-    const EvalReport report = EvaluateReference(*task, wbc, walk, fit);
+    const std::unique_ptr<Tracker> wbc = MakeTracker("wbc", *task);
+    const EvalReport report = EvaluateReference(*task, *wbc, walk, fit);
     EXPECT_TRUE(report.rollout.completed) << start << " s: " << report.rollout.reason;
-    EXPECT_LT(Measured("later window pelvis_mean", report.errors.pelvis_mean), bound.at(start))
+    EXPECT_LT(Measured("later window pelvis_mean", report.errors.pelvis_mean), max_pelvis)
         << start << " s";
   }
 }

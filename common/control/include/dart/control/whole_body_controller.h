@@ -100,6 +100,11 @@ struct WbcOptions {
   // actual soles in contact are from the reference's, so drift in foot placement does not turn
   // into a CoM target beyond the actual support.
   bool anchor_to_feet = true;
+  // When no stance sole of the reference is on the floor (the next stance foot has not touched
+  // down yet, the last one is lifting), the soles that are on the floor in physics are the
+  // contacts, fully loaded: without any contact the QP can only reach the base's targets by
+  // swinging the arms, and does.
+  bool contact_fallback = true;
 
   // Reads the keys above (contact: mu, edges, regularisation, angular_weight, min_normal) from
   // a section; unknown keys are reported.
