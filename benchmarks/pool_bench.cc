@@ -306,7 +306,7 @@ void BM_GeneratorService(benchmark::State& state) {
   state.counters["batch"] = o.generator_batch;
   runner.Stop();
 }
-BENCHMARK(BM_GeneratorService)->Arg(8)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_GeneratorService)->Arg(8)->Arg(64)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 
