@@ -1,7 +1,9 @@
 #include "dart/generator/ablation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "dart/core/error.h"
 #include "dart/tasks/contact_pairs.h"
@@ -45,6 +47,28 @@ ClipMetrics ScoreGeneratedClip(const tasks::Task& task, const Eigen::VectorXd& g
   }
   m.hand_object =
       m.airborne_frames > 0 ? sum / m.airborne_frames : std::numeric_limits<double>::quiet_NaN();
+
+  const tasks::ContactSchedule schedule = task.ExpectedContacts(clip);
+  const int frames = clip.frames();
+  std::vector<bool> touched(static_cast<size_t>(frames), false);
+  for (int t = 0; t < frames; ++t) {
+    if (schedule.expected.cols() > 0 && schedule.expected.row(t).maxCoeff() > 0.5) {
+      ++m.contact_frames;
+      for (int k = std::max(0, t - 2); k <= std::min(frames - 1, t + 2); ++k) {
+        touched[static_cast<size_t>(k)] = true;
+      }
+    }
+  }
+  auto speed = [&](int t) {
+    return (clip.ObjectPos(t) - clip.ObjectPos(t - 1)).head<2>().norm() * clip.fps;
+  };
+  for (int t = 2; t < frames; ++t) {
+    const double v = speed(t);
+    if (v > kUntouchedSpeed && (v - speed(t - 1)) * clip.fps > kUntouchedAcceleration &&
+        !touched[static_cast<size_t>(t)]) {
+      ++m.untouched_frames;
+    }
+  }
   return m;
 }
 
@@ -58,6 +82,8 @@ MetricsSummary Summarise(const std::vector<ClipMetrics>& metrics) {
     s.success += m.success ? 1.0 : 0.0;
     s.straightness += m.straightness;
     s.path_length += m.path_length;
+    s.contact_frames += m.contact_frames;
+    s.untouched_frames += m.untouched_frames;
     if (!std::isnan(m.hand_object)) {
       s.hand_object += m.hand_object;
       ++hand_clips;
@@ -68,6 +94,8 @@ MetricsSummary Summarise(const std::vector<ClipMetrics>& metrics) {
   s.success /= n;
   s.straightness /= n;
   s.path_length /= n;
+  s.contact_frames /= n;
+  s.untouched_frames /= n;
   s.hand_object =
       hand_clips > 0 ? s.hand_object / hand_clips : std::numeric_limits<double>::quiet_NaN();
   return s;

@@ -261,7 +261,9 @@ nlohmann::json GoalResult::ToJson() const {
                     {"straightness", kinematic.straightness},
                     {"path_length_m", kinematic.path_length},
                     {"hand_object_m", Number(kinematic.hand_object)},
-                    {"airborne_frames", kinematic.airborne_frames}};
+                    {"airborne_frames", kinematic.airborne_frames},
+                    {"contact_frames", kinematic.contact_frames},
+                    {"untouched_frames", kinematic.untouched_frames}};
   if (physics) j["physics"] = physics->ToJson();
   if (quality) j["quality"] = quality->ToJson();
   return j;
@@ -275,6 +277,8 @@ nlohmann::json EvalSummary::ToJson() const {
   j["straightness"] = kinematic.straightness;
   j["path_length_m"] = kinematic.path_length;
   j["hand_object_m"] = Number(kinematic.hand_object);
+  j["contact_frames"] = kinematic.contact_frames;
+  j["untouched_frames"] = kinematic.untouched_frames;
   j["mean_frames"] = mean_frames;
   j["mean_duration_s"] = mean_duration_s;
   if (has_physics) {

@@ -24,10 +24,11 @@ std::string GoalText(const Eigen::VectorXd& g) {
 }
 
 std::string KinematicRow(const std::string& label, const EvalSummary& s, const std::string& tail) {
-  return fmt::format("| {} | {} | {} | {} | {} | {} | {} |{}\n", label,
+  return fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |{}\n", label,
                      Num(s.kinematic.goal_error, 3), Num(s.kinematic.success, 2),
                      Num(s.kinematic.straightness, 2), Num(s.kinematic.path_length, 2),
-                     Num(s.kinematic.hand_object, 2), Num(s.mean_duration_s, 1), tail);
+                     Num(s.kinematic.hand_object, 2), Num(s.kinematic.contact_frames, 1),
+                     Num(s.kinematic.untouched_frames, 1), Num(s.mean_duration_s, 1), tail);
 }
 
 std::string PhysicsRow(const std::string& label, const EvalSummary& s) {
@@ -75,8 +76,9 @@ std::string ProtocolMarkdown(const ProtocolResult& r) {
 
   md += "## Kinematic clips (Table II)\n\n";
   md +=
-      "| Variant | G.Err (m) | Succ. | Strt. | Path (m) | H-o (m) | clip (s) | final loss | "
-      "train (min) |\n|---|---|---|---|---|---|---|---|---|\n";
+      "| Variant | G.Err (m) | Succ. | Strt. | Path (m) | H-o (m) | contact frames | untouched "
+      "frames | clip (s) | final loss | train (min) "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   if (r.seeds) md += KinematicRow("seeds (their own goals)", r.seeds->summary, " | |");
   for (const VariantResult& v : r.variants) {
     // A checkpoint trained elsewhere (EvaluateTrained) has no training numbers here.
@@ -87,7 +89,7 @@ std::string ProtocolMarkdown(const ProtocolResult& r) {
                            : std::string(" - | - |"));
   }
   for (const PaperRow& p : PaperTableII()) {
-    md += fmt::format("| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | | | |\n", p.label,
+    md += fmt::format("| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | | | | | |\n", p.label,
                       p.goal_error, p.success, p.straightness, p.path_length, p.hand_object);
   }
 

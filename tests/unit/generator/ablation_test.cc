@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dart/motion/clip_io.h"
@@ -53,6 +54,36 @@ TEST(GeneratorAblation, DemoScoresAsACleanCarry) {
   bare.body_quat_w.resize(20, 0);
   bare.body_names.clear();
   test_support::ExpectError([&] { ScoreGeneratedClip(*task, goal, bare); }, {"forward kinematics"});
+}
+
+// The contact schedule: a box the hands carry gains speed only while they hold it; a box that
+// slides off on its own while the robot is still walking to it is counted as untouched.
+TEST(GeneratorAblation, ContactScheduleCountsABoxMovedByNothing) {
+  motion::Clip demo = motion::ReadClip(test_support::DemoNpz());
+  const robot::RobotModel robot = robot::RobotModel::Load();
+  motion::ComputeForwardKinematics(robot.model(), demo);
+  const auto task = tasks::LoadTask("pick_place");
+  const Eigen::VectorXd goal = task->AchievedGoal(demo);
+  const ClipMetrics m = ScoreGeneratedClip(*task, goal, demo);
+  std::printf("demo: %d contact frames, %d untouched frames of %d\n", m.contact_frames,
+              m.untouched_frames, demo.frames());
+  EXPECT_GT(m.contact_frames, 150);  // held about 200 frames
+  EXPECT_LE(m.untouched_frames, 2);  // measured 1 (the set-down)
+
+  // The first 40 frames (the robot walks towards the box) with the box sliding away in x at
+  // 2 m/s^2 from frame 5: every frame it gains speed untouched, from the one where it passes
+  // 0.05 m/s.
+  motion::Clip slide = motion::SliceFrames(demo, 0, 40);
+  for (int t = 0; t < slide.frames(); ++t) {
+    const double s = std::max(0, t - 5) / slide.fps;
+    slide.object_pos.row(t) = demo.object_pos.row(0);
+    slide.object_pos(t, 0) += 0.5 * 2.0 * s * s;
+  }
+  const ClipMetrics moved = ScoreGeneratedClip(*task, goal, slide);
+  EXPECT_EQ(moved.contact_frames, 0);
+  EXPECT_GE(moved.untouched_frames, 30);
+  EXPECT_NEAR(Summarise({m, moved}).untouched_frames,
+              0.5 * (m.untouched_frames + moved.untouched_frames), 1e-12);
 }
 
 }  // namespace

@@ -22,7 +22,15 @@ struct ClipMetrics {
   // NaN when it never is.
   double hand_object = 0.0;
   int airborne_frames = 0;
+  // The contact schedule (the task's robot-box pairs, tasks::Task::ExpectedContacts): frames where
+  // some pair is expected, and frames where the box gains horizontal speed (by more than
+  // kUntouchedAcceleration, above kUntouchedSpeed) while no pair is expected within two frames:
+  // a box set or kept in motion by nothing (a push or a kick whose box moves before the touch).
+  int contact_frames = 0;
+  int untouched_frames = 0;
 };
+inline constexpr double kUntouchedSpeed = 0.05;        // m/s
+inline constexpr double kUntouchedAcceleration = 1.0;  // m/s^2
 
 // Needs the clip's object and body poses (ForwardKinematics) for the hand term.
 ClipMetrics ScoreGeneratedClip(const tasks::Task& task, const Eigen::VectorXd& goal,
@@ -33,6 +41,7 @@ ClipMetrics ScoreGeneratedClip(const tasks::Task& task, const Eigen::VectorXd& g
 struct MetricsSummary {
   int clips = 0;
   double goal_error = 0.0, success = 0.0, straightness = 0.0, path_length = 0.0, hand_object = 0.0;
+  double contact_frames = 0.0, untouched_frames = 0.0;  // per clip
 };
 MetricsSummary Summarise(const std::vector<ClipMetrics>& metrics);
 
