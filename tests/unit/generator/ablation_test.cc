@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "dart/motion/clip_io.h"
 #include "dart/motion/forward_kinematics.h"
@@ -17,13 +18,32 @@
 namespace dart::generator {
 namespace {
 
-TEST(GeneratorAblation, DemoScoresAsACleanCarry) {
-  motion::Clip demo = motion::ReadClip(test_support::DemoNpz());
+// The shared demo with its body poses (forward kinematics), scored as pick-and-place against the
+// goal it reaches itself.
+struct ScoredDemo {
+  motion::Clip demo;
+  std::unique_ptr<tasks::Task> task;
+  Eigen::VectorXd goal;
+  ClipMetrics m;
+};
+
+ScoredDemo ScoreDemo() {
+  ScoredDemo d;
+  d.demo = motion::ReadClip(test_support::DemoNpz());
   const robot::RobotModel robot = robot::RobotModel::Load();
-  motion::ComputeForwardKinematics(robot.model(), demo);
-  const auto task = tasks::LoadTask("pick_place");
-  const Eigen::VectorXd goal = task->AchievedGoal(demo);
-  const ClipMetrics m = ScoreGeneratedClip(*task, goal, demo);
+  motion::ComputeForwardKinematics(robot.model(), d.demo);
+  d.task = tasks::LoadTask("pick_place");
+  d.goal = d.task->AchievedGoal(d.demo);
+  d.m = ScoreGeneratedClip(*d.task, d.goal, d.demo);
+  return d;
+}
+
+TEST(GeneratorAblation, DemoScoresAsACleanCarry) {
+  const ScoredDemo scored = ScoreDemo();
+  const motion::Clip& demo = scored.demo;
+  const tasks::Task* task = scored.task.get();
+  const Eigen::VectorXd& goal = scored.goal;
+  const ClipMetrics& m = scored.m;
   std::printf("demo: path %.2f m, straightness %.2f, hand-object %.3f m over %d airborne frames\n",
               m.path_length, m.straightness, m.hand_object, m.airborne_frames);
   EXPECT_NEAR(m.goal_error, 0.0, 1e-12);
@@ -59,31 +79,26 @@ TEST(GeneratorAblation, DemoScoresAsACleanCarry) {
 // The contact schedule: a box the hands carry gains speed only while they hold it; a box that
 // slides off on its own while the robot is still walking to it is counted as untouched.
 TEST(GeneratorAblation, ContactScheduleCountsABoxMovedByNothing) {
-  motion::Clip demo = motion::ReadClip(test_support::DemoNpz());
-  const robot::RobotModel robot = robot::RobotModel::Load();
-  motion::ComputeForwardKinematics(robot.model(), demo);
-  const auto task = tasks::LoadTask("pick_place");
-  const Eigen::VectorXd goal = task->AchievedGoal(demo);
-  const ClipMetrics m = ScoreGeneratedClip(*task, goal, demo);
-  std::printf("demo: %d contact frames, %d untouched frames of %d\n", m.contact_frames,
-              m.untouched_frames, demo.frames());
-  EXPECT_GT(m.contact_frames, 150);  // held about 200 frames
-  EXPECT_LE(m.untouched_frames, 2);  // measured 1 (the set-down)
+  const ScoredDemo d = ScoreDemo();
+  std::printf("demo: %d contact frames, %d untouched frames of %d\n", d.m.contact_frames,
+              d.m.untouched_frames, d.demo.frames());
+  EXPECT_GT(d.m.contact_frames, 150);  // held about 200 frames
+  EXPECT_LE(d.m.untouched_frames, 2);  // measured 1 (the set-down)
 
   // The first 40 frames (the robot walks towards the box) with the box sliding away in x at
   // 2 m/s^2 from frame 5: every frame it gains speed untouched, from the one where it passes
   // 0.05 m/s.
-  motion::Clip slide = motion::SliceFrames(demo, 0, 40);
+  motion::Clip slide = motion::SliceFrames(d.demo, 0, 40);
   for (int t = 0; t < slide.frames(); ++t) {
     const double s = std::max(0, t - 5) / slide.fps;
-    slide.object_pos.row(t) = demo.object_pos.row(0);
+    slide.object_pos.row(t) = d.demo.object_pos.row(0);
     slide.object_pos(t, 0) += 0.5 * 2.0 * s * s;
   }
-  const ClipMetrics moved = ScoreGeneratedClip(*task, goal, slide);
+  const ClipMetrics moved = ScoreGeneratedClip(*d.task, d.goal, slide);
   EXPECT_EQ(moved.contact_frames, 0);
   EXPECT_GE(moved.untouched_frames, 30);
-  EXPECT_NEAR(Summarise({m, moved}).untouched_frames,
-              0.5 * (m.untouched_frames + moved.untouched_frames), 1e-12);
+  EXPECT_NEAR(Summarise({d.m, moved}).untouched_frames,
+              0.5 * (d.m.untouched_frames + moved.untouched_frames), 1e-12);
 }
 
 }  // namespace
