@@ -45,6 +45,7 @@ train:
 
 sample:
   max_frames: 1500     # length limit of a generated clip (frames, start frames included)
+  length_factor: 0     # > 0: also at most this x the longest training clip (0: max_frames alone)
   stop: goal           # goal: stop once the goal is met | rest: at the end of the object's set-down
   goal_tolerance: 0.1  # goal: stop once |achieved goal - goal| <= this (task units, e.g. m)
   min_segments: 1      # goal: segments generated before the goal test applies

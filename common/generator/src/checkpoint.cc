@@ -40,6 +40,7 @@ void Generator::Save(const std::filesystem::path& path) const {
   ar.write("with_object", torch::tensor(static_cast<int64_t>(m.codec.layout().with_object())));
   ar.write("default_q", ToTensor(m.codec.default_q()));
   ar.write("steps", torch::tensor(static_cast<int64_t>(m.steps)));
+  ar.write("longest_clip", torch::tensor(static_cast<int64_t>(m.longest_clip)));
   ar.write("has_stats", torch::tensor(static_cast<int64_t>(m.has_stats)));
   ar.write("mean", ToTensor(m.mean));
   ar.write("std", ToTensor(m.std));
@@ -107,6 +108,10 @@ Generator Generator::Load(const std::filesystem::path& path) {
                                      static_cast<int>(read_tensor("goal_dims").item<int64_t>()));
   Impl& m = *impl;
   m.steps = static_cast<int>(read_tensor("steps").item<int64_t>());
+  // Written since sample.length_factor (2026-12-24); an older checkpoint has no length limit.
+  if (torch::Tensor t; ar.try_read("longest_clip", t)) {
+    m.longest_clip = static_cast<int>(t.item<int64_t>());
+  }
   m.has_stats = read_tensor("has_stats").item<int64_t>() != 0;
   m.mean = ToVector(read_tensor("mean"));
   m.std = ToVector(read_tensor("std"));

@@ -67,6 +67,15 @@ Eigen::VectorXd Generator::feature_mean() const { return impl_->mean; }
 Eigen::VectorXd Generator::feature_std() const { return impl_->std; }
 const std::vector<motion::Clip>& Generator::start_frames() const { return impl_->starts; }
 
+int Generator::longest_training_clip() const { return impl_->longest_clip; }
+
+int Generator::FrameLimit() const {
+  const SampleOptions& so = impl_->options.sample;
+  if (so.length_factor <= 0.0 || impl_->longest_clip <= 0) return so.max_frames;
+  return std::clamp(static_cast<int>(std::lround(so.length_factor * impl_->longest_clip)), 2,
+                    so.max_frames);
+}
+
 int64_t Generator::parameter_count() const {
   int64_t n = 0;
   for (const auto& p : impl_->model->parameters()) n += p.numel();
@@ -109,7 +118,9 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
   std::vector<Eigen::VectorXd> conds;
   std::vector<motion::Clip> starts;
   std::vector<motion::Clip> lights;
+  m.longest_clip = 0;
   for (const motion::Clip& clip : clips) {
+    m.longest_clip = std::max(m.longest_clip, clip.frames());
     lights.push_back(LightPrefix(clip, clip.frames()));
     if (m.options.train.mirror) lights.push_back(motion::MirrorClip(lights.back()));
   }
@@ -418,6 +429,7 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
   const bool with_object = m.codec.layout().with_object();
   const int h = m.options.history;
   const size_t n = goals.size();
+  const int max_frames = FrameLimit();
   std::vector<motion::Clip> outs(n);
   std::vector<int> prefix(n), segments(n, 0);
   std::vector<bool> done(n, false);
@@ -468,7 +480,7 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
       const size_t b = active[a];
       motion::Clip& out = outs[b];
       const motion::Clip decoded = m.codec.Decode(windows[a], anchors[a], out.fps, with_object);
-      const int add = std::min(m.options.horizon, m.options.sample.max_frames - out.frames());
+      const int add = std::min(m.options.horizon, max_frames - out.frames());
       const int t0 = out.frames();
       const int total = t0 + add;
       out.root_pos.conservativeResize(total, 3);
@@ -505,7 +517,7 @@ std::vector<motion::Clip> Generator::GenerateBatch(const tasks::Task& task,
         out.object_quat.conservativeResize(rest_end, 4);
         out.contacts.resize(rest_end, 0);
         done[b] = true;
-      } else if (out.frames() >= so.max_frames || add <= 0) {
+      } else if (out.frames() >= max_frames || add <= 0) {
         done[b] = true;
       } else if (so.stop == StopRule::kGoal && segments[b] >= so.min_segments) {
         const Eigen::VectorXd achieved = task.AchievedGoal(out);

@@ -63,6 +63,7 @@ struct Generator::Impl {
   bool has_stats = false;
   int steps = 0;
   std::vector<motion::Clip> starts;
+  int longest_clip = 0;  // frames of the longest clip of the last Train call (sample.length_factor)
   std::vector<double> alpha_bar;
   torch::Tensor alpha_table;   // [T + 1] float on device
   torch::Tensor group_of_dim;  // [D] int64 on device

@@ -73,6 +73,8 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   const Config sample = config.Section("sample", true);
   o.sample.max_frames =
       static_cast<int>(sample.GetInt("max_frames", o.sample.max_frames, Range::Between(2, 1e7)));
+  o.sample.length_factor =
+      sample.GetDouble("length_factor", o.sample.length_factor, Range::Between(0, 100));
   o.sample.stop = sample.GetEnum("stop", {"goal", "rest"}, "goal") == "rest" ? StopRule::kRest
                                                                              : StopRule::kGoal;
   o.sample.rest_motion =
@@ -112,7 +114,8 @@ std::string GeneratorOptions::ToYaml() const {
       "train: {{steps: {}, batch: {}, lr: {}, lr_schedule: {}, warmup_steps: {}, "
       "lr_final_fraction: {}, weight_decay: {}, ema: {}, window_stride: {}, "
       "seed: {}, log_every: {}, mirror: {}}}\n"
-      "sample: {{max_frames: {}, stop: {}, goal_tolerance: {}, min_segments: {}, rest_motion: {}, "
+      "sample: {{max_frames: {}, length_factor: {}, stop: {}, goal_tolerance: {}, min_segments: "
+      "{}, rest_motion: {}, "
       "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, ground: {}, max_batch: "
       "{}}}\n",
       device, history, horizon, remaining_goal,
@@ -122,7 +125,7 @@ std::string GeneratorOptions::ToYaml() const {
       diffusion.goal_drop_prob, diffusion.guidance, train.steps, train.batch, train.lr,
       train.lr_schedule == LrSchedule::kCosine ? "cosine" : "constant", train.warmup_steps,
       train.lr_final_fraction, train.weight_decay, train.ema, train.window_stride, train.seed,
-      train.log_every, train.mirror, sample.max_frames,
+      train.log_every, train.mirror, sample.max_frames, sample.length_factor,
       sample.stop == StopRule::kRest ? "rest" : "goal", sample.goal_tolerance, sample.min_segments,
       sample.rest_motion, sample.rest_speed, sample.rest_time, sample.rest_on_floor,
       sample.smooth_sigma, sample.ground, sample.max_batch);

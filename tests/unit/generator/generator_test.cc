@@ -211,6 +211,7 @@ TEST_F(TrainedGenerator, CheckpointRoundTripReproducesSamples) {
   const Generator back = Generator::Load(path);
   EXPECT_EQ(back.options().ToYaml(), gen_->options().ToYaml());
   EXPECT_EQ(back.trained_steps(), gen_->trained_steps());
+  EXPECT_EQ(back.longest_training_clip(), 120);
   EXPECT_EQ(back.task_name(), "pick_place");
   EXPECT_EQ(back.feature_mean(), gen_->feature_mean());
   EXPECT_EQ(back.codec().default_q(), gen_->codec().default_q());
@@ -254,6 +255,18 @@ TEST_F(TrainedGenerator, GeneratesAStitchedClipFromAStartFrame) {
   // A start clip of at least h frames is continued.
   const motion::Clip cont = gen_->Generate(PickPlace(), goal, DemoPart(6), 3);
   EXPECT_EQ(cont.root_pos.topRows(6), DemoPart(6).root_pos);
+  // sample.length_factor: the clip ends at that share of the longest training clip (120 frames)
+  // where that is below max_frames: 0.25 x 120 = 30 (the last segment cut short); 1.0: 41.
+  const SampleOptions before = gen_->options().sample;
+  SampleOptions relative = before;
+  relative.length_factor = 0.25;
+  gen_->SetSampleOptions(relative);
+  EXPECT_EQ(gen_->FrameLimit(), 30);
+  EXPECT_EQ(gen_->Generate(PickPlace(), goal, DemoPart(1), 3).frames(), 30);
+  relative.length_factor = 1.0;
+  gen_->SetSampleOptions(relative);
+  EXPECT_EQ(gen_->Generate(PickPlace(), goal, DemoPart(1), 3).frames(), 41);
+  gen_->SetSampleOptions(before);
   ExpectError([&] { gen_->Generate(PickPlace(), Eigen::VectorXd::Zero(3), DemoPart(1), 1); },
               {"goal dims"});
 }

@@ -1,8 +1,8 @@
 // PPO fine-tuning (dart::policy_train::TrainPpo): the critic's pre-training fits the returns and
 // leaves the actor as it is; fine-tuning a distilled student keeps it standing (the purpose of
-// pre-training the critic: the actor is not wrecked at the start); the state file carries the
-// critic and the action noise into a resumed run; the options are read by name. The experiment
-// of docs/policy.md (a shifted student's return raised) is DISABLED_: it is measured, not a bar.
+// pre-training the critic: the actor is not wrecked at the start); PPO raises the return of a
+// student whose actions were shifted off (the proof of learning, docs/policy.md); the state file
+// carries the critic and the action noise into a resumed run; the options are read by name.
 #include "dart/policy_train/ppo.h"
 
 #include <gtest/gtest.h>
@@ -120,7 +120,12 @@ TEST(Ppo, FineTuningKeepsADistilledStudentStanding) {
 
 // docs/policy.md: the student with every action shifted by 0.3 (bent at every joint) falls; PPO
 // from a fixed seed (DART_PPO_SEED, default 3). Run with --gtest_also_run_disabled_tests.
-TEST(Ppo, DISABLED_FineTuningRaisesTheReturnOfAShiftedStudent) {
+// The proof of learning: the standing student with every action shifted by +0.3 (bent at every
+// joint, it falls within a second) gets its return back up by 35 PPO iterations at lr 3e-4.
+// Measured (2026-12-24, DART_PPO_SEED=N): x1.92 with the fixed seed 3; x1.53, 1.21, 1.29, 1.31,
+// 1.44, 2.23 with seeds 4-9. The bar, x1.15, is below the lowest seed: another CPU's BLAS
+// rounds differently and the run then diverges like another seed would.
+TEST(Ppo, FineTuningRaisesTheReturnOfAShiftedStudent) {
   const std::vector<TrainingClip> clips = {{"stand", StandingClip(200), {}, nullptr}};
   policy::MlpPolicy p = test_support::StandingStudent(clips);
   PpoOptions o = SmallOptions();
@@ -136,6 +141,8 @@ TEST(Ppo, DISABLED_FineTuningRaisesTheReturnOfAShiftedStudent) {
       "(%.2f s), fine-tuned %.4f (%.2f s): x%.2f\n",
       static_cast<unsigned long long>(o.seed), unshifted.total, unshifted.tracked_s, shifted.total,
       shifted.tracked_s, tuned.total, tuned.tracked_s, tuned.total / shifted.total);
+  EXPECT_LT(shifted.total, 0.5 * unshifted.total);  // the shift does spoil the student
+  EXPECT_GT(tuned.total, 1.15 * shifted.total);
 }
 
 TEST(Ppo, OptionsAreReadAndCheckedByName) {

@@ -117,7 +117,7 @@ class Generator {
   // A whole clip for `goal`, autoregressively: the first segment's history repeats the first
   // frame of `start` (or `start`'s last h frames when it has at least h: the clip continues it),
   // each next segment is conditioned on the last h frames so far, until |achieved - goal| <=
-  // sample.goal_tolerance (after min_segments) or sample.max_frames. The clip keeps `start`'s
+  // sample.goal_tolerance (after min_segments) or FrameLimit() frames. The clip keeps `start`'s
   // object when the task has a box; metadata: task, goal, generator, seed, segments.
   motion::Clip Generate(const tasks::Task& task, const Eigen::VectorXd& goal,
                         const motion::Clip& start, uint64_t seed,
@@ -153,6 +153,12 @@ class Generator {
 
   // First frames of the training clips (for Generate without a given start); empty before Train.
   const std::vector<motion::Clip>& start_frames() const;
+  // Frames of the longest clip of the last Train call (kept in the checkpoint; 0 before Train
+  // and for checkpoints written before it was kept).
+  int longest_training_clip() const;
+  // The length limit of a generated clip: sample.max_frames, or sample.length_factor x
+  // longest_training_clip() where that is smaller (and both are set).
+  int FrameLimit() const;
 
  private:
   struct Impl;

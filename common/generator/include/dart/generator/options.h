@@ -71,6 +71,11 @@ enum class StopRule {
 
 struct SampleOptions {
   int max_frames = 1500;  // length limit of a stitched clip
+  // > 0: a clip also ends at length_factor x the longest training clip (frames; the
+  // checkpoint keeps that length), so a task's clips stay about as long as its training clips:
+  // a kick or a hand-off whose box never comes to rest ends near the seeds' duration instead of
+  // at max_frames. 0: max_frames alone (and for checkpoints written before the length was kept).
+  double length_factor = 0.0;
   StopRule stop = StopRule::kGoal;
   double goal_tolerance = 0.1;  // kGoal: stop once |achieved - goal| (task units) is below this
   int min_segments = 1;
