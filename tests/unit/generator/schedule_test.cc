@@ -114,9 +114,13 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   EXPECT_DOUBLE_EQ(cpu.sample.smooth_sigma, 3.0);
   EXPECT_TRUE(cpu.remaining_goal);
   EXPECT_TRUE(cpu.train.mirror);
+  EXPECT_DOUBLE_EQ(cpu.sample.length_factor, 1.5);
+  EXPECT_DOUBLE_EQ(GeneratorOptions{}.sample.length_factor, 0.0);
   EXPECT_FALSE(GeneratorOptions{}.remaining_goal);
   // The key survives the checkpoint's YAML.
   EXPECT_TRUE(GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).remaining_goal);
+  EXPECT_DOUBLE_EQ(
+      GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).sample.length_factor, 1.5);
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
       "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
