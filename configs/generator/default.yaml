@@ -42,6 +42,7 @@ train:
   seed: 1              # weights, batches and training noise
   log_every: 50        # one loss-curve point per this many steps (the mean over them)
   mirror: false        # also train on the left-right mirror image of every clip (goals mirrored in y)
+  loss_weights: {}     # feature group -> weight of its dimensions in the loss (others 1), e.g. {object_pos: 4}
 
 sample:
   max_frames: 1500     # length limit of a generated clip (frames, start frames included)

@@ -178,6 +178,16 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
   torch::Tensor loss_mask = torch::zeros({1, rows, 1});
   loss_mask.narrow(1, h, rows - h).fill_(1.0);
   loss_mask = loss_mask.to(m.device);
+  // Per-dimension weights of the loss (train.loss_weights by feature group, 1 elsewhere).
+  torch::Tensor dim_weight = torch::ones({1, 1, dim});
+  for (const auto& [group, w] : to.loss_weights) {
+    if (!m.codec.layout().with_object() && group.rfind("object", 0) == 0) continue;
+    const motion::GroupSpan& span = m.codec.layout().Get(std::string_view(group));
+    dim_weight.narrow(2, span.offset, span.size).fill_(w);
+  }
+  const double weight_sum = dim_weight.sum().item<double>();
+  if (weight_sum <= 0.0) Fail("generator: train.loss_weights leave every dimension at weight 0");
+  dim_weight = dim_weight.to(m.device);
 
   TrainReport report;
   report.windows = n;
@@ -212,7 +222,7 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
     const torch::Tensor xt = torch::sqrt(ab) * x0 + torch::sqrt(1 - ab) * torch::randn_like(x0);
     const torch::Tensor pred = m.model->forward(xt, level, tmain, cond, tdrop);
     const torch::Tensor loss =
-        ((pred - x0).square() * loss_mask).sum() / (loss_mask.sum() * b * dim);
+        ((pred - x0).square() * loss_mask * dim_weight).sum() / (loss_mask.sum() * b * weight_sum);
     const double lr = ScheduledLr(to, s);
     for (auto& group : m.optimizer->param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);

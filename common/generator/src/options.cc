@@ -69,6 +69,15 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   o.train.log_every =
       static_cast<int>(train.GetInt("log_every", o.train.log_every, Range::Between(1, 1e9)));
   o.train.mirror = train.GetBool("mirror", o.train.mirror);
+  if (train.Has("loss_weights")) {
+    const Config weights = train.Section("loss_weights");
+    const motion::FeatureLayout layout(/*with_object=*/true);
+    o.train.loss_weights.clear();
+    for (const std::string& group : weights.Keys()) {
+      layout.Get(std::string_view(group));  // throws naming the nearest group
+      o.train.loss_weights[group] = weights.GetDouble(group, Range::Between(0, 1000));
+    }
+  }
 
   const Config sample = config.Section("sample", true);
   o.sample.max_frames =
@@ -103,6 +112,15 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   return o;
 }
 
+namespace {
+std::string LossWeightsYaml(const std::map<std::string, double>& weights) {
+  std::string out;
+  for (const auto& [group, w] : weights)
+    out += fmt::format("{}{}: {}", out.empty() ? "" : ", ", group, w);
+  return out;
+}
+}  // namespace
+
 std::string GeneratorOptions::ToYaml() const {
   return fmt::format(
       "device: {}\n"
@@ -113,7 +131,7 @@ std::string GeneratorOptions::ToYaml() const {
       "goal_drop_prob: {}, guidance: {}}}\n"
       "train: {{steps: {}, batch: {}, lr: {}, lr_schedule: {}, warmup_steps: {}, "
       "lr_final_fraction: {}, weight_decay: {}, ema: {}, window_stride: {}, "
-      "seed: {}, log_every: {}, mirror: {}}}\n"
+      "seed: {}, log_every: {}, mirror: {}, loss_weights: {{{}}}}}\n"
       "sample: {{max_frames: {}, length_factor: {}, stop: {}, goal_tolerance: {}, min_segments: "
       "{}, rest_motion: {}, "
       "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, ground: {}, max_batch: "
@@ -125,10 +143,10 @@ std::string GeneratorOptions::ToYaml() const {
       diffusion.goal_drop_prob, diffusion.guidance, train.steps, train.batch, train.lr,
       train.lr_schedule == LrSchedule::kCosine ? "cosine" : "constant", train.warmup_steps,
       train.lr_final_fraction, train.weight_decay, train.ema, train.window_stride, train.seed,
-      train.log_every, train.mirror, sample.max_frames, sample.length_factor,
-      sample.stop == StopRule::kRest ? "rest" : "goal", sample.goal_tolerance, sample.min_segments,
-      sample.rest_motion, sample.rest_speed, sample.rest_time, sample.rest_on_floor,
-      sample.smooth_sigma, sample.ground, sample.max_batch);
+      train.log_every, train.mirror, LossWeightsYaml(train.loss_weights), sample.max_frames,
+      sample.length_factor, sample.stop == StopRule::kRest ? "rest" : "goal", sample.goal_tolerance,
+      sample.min_segments, sample.rest_motion, sample.rest_speed, sample.rest_time,
+      sample.rest_on_floor, sample.smooth_sigma, sample.ground, sample.max_batch);
 }
 
 void GeneratorOptions::Validate() const {

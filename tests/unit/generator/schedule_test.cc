@@ -115,32 +115,42 @@ TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   EXPECT_TRUE(cpu.remaining_goal);
   EXPECT_TRUE(cpu.train.mirror);
   EXPECT_DOUBLE_EQ(cpu.sample.length_factor, 1.5);
-  EXPECT_DOUBLE_EQ(GeneratorOptions{}.sample.length_factor, 0.0);
-  EXPECT_FALSE(GeneratorOptions{}.remaining_goal);
+  const GeneratorOptions defaults;
+  EXPECT_DOUBLE_EQ(defaults.sample.length_factor, 0.0);
+  EXPECT_FALSE(defaults.remaining_goal);
   // The key survives the checkpoint's YAML.
   EXPECT_TRUE(GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).remaining_goal);
   EXPECT_DOUBLE_EQ(
       GeneratorOptions::FromConfig(Config::Parse(cpu.ToYaml(), "t")).sample.length_factor, 1.5);
   const GeneratorOptions o = GeneratorOptions::FromConfig(Config::Parse(
-      "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true}\n"
+      "train: {lr_schedule: cosine, warmup_steps: 7, lr_final_fraction: 0.2, mirror: true, "
+      "loss_weights: {object_pos: 4, root_xy: 2}}\n"
       "sample: {stop: rest, rest_motion: 0.4, rest_speed: 0.2, rest_time: 1.0, "
       "rest_on_floor: false, smooth_sigma: 2.5, ground: true}",
       "t"));
   EXPECT_EQ(o.train.lr_schedule, LrSchedule::kCosine);
   EXPECT_EQ(o.train.warmup_steps, 7);
   EXPECT_TRUE(o.train.mirror);
+  EXPECT_EQ(o.train.loss_weights,
+            (std::map<std::string, double>{{"object_pos", 4}, {"root_xy", 2}}));
+  EXPECT_TRUE(defaults.train.loss_weights.empty());
+  ExpectError(
+      [] {
+        GeneratorOptions::FromConfig(Config::Parse("train: {loss_weights: {objct_pos: 4}}", "t"));
+      },
+      {"objct_pos", "object_pos"});
   EXPECT_EQ(o.sample.stop, StopRule::kRest);
   EXPECT_FALSE(o.sample.rest_on_floor);
   EXPECT_DOUBLE_EQ(o.sample.smooth_sigma, 2.5);
   EXPECT_TRUE(o.sample.ground);
-  EXPECT_FALSE(GeneratorOptions{}.sample.ground);
+  EXPECT_FALSE(defaults.sample.ground);
   // sample.ground on a clip: the lower sole to the floor (the demo hovering 5 cm comes down),
   // nothing when it is off.
   const robot::RobotModel robot = robot::RobotModel::Load();
   motion::Clip hover = motion::ReadClip(test_support::DemoNpz());
   hover.root_pos.col(2).array() += 0.05;
   motion::Clip off = hover, on = hover;
-  GroundGenerated(GeneratorOptions{}.sample, robot.model(), off);
+  GroundGenerated(defaults.sample, robot.model(), off);
   EXPECT_EQ(off.root_pos, hover.root_pos);
   GroundGenerated(o.sample, robot.model(), on);
   EXPECT_EQ(on.metadata.at("generator_ground"), "1");

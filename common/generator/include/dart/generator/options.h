@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "dart/core/config.h"
@@ -52,6 +53,10 @@ struct TrainOptions {
   // Also train on the left-right mirror image of every clip (dart/motion/mirror.h; the G1 is
   // symmetric), labelled with its own achieved goal: twice the clips, goals mirrored in y.
   bool mirror = false;
+  // Feature group (dart/motion/features.h names: root_xy, object_pos, ...) -> the weight of its
+  // dimensions in the denoising loss; groups not named weigh 1. The loss stays a weighted mean
+  // (divided by the sum of the weights).
+  std::map<std::string, double> loss_weights;
 };
 
 // The learning rate of step `s` (0-based) of a Train call of `train.steps` steps: the warm-up,
