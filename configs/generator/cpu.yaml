@@ -39,7 +39,7 @@ sample:
   max_frames: 1500
   # A clip also ends at 1.5 x the longest training clip (docs/generator.md, "Long clips" and the
   # protocol for the other tasks): the kick's clips, whose box never rests, tracked to the end
-  # 0.10 -> 0.55 and the hand-off's reached their goal in physics (0.86 -> 0.14 m); on 100
+  # 0.10 -> 0.55 and the hand-off's reached their goal in physics (0.86 -> 0.15 m); on 100
   # pick-and-place goals tracked to the end 0.82 -> 0.86, success unchanged (0.66).
   length_factor: 1.5
   # A Gaussian low-pass filter of the finished clip (frames): on a 500-step generator it

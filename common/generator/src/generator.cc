@@ -180,10 +180,9 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
   loss_mask = loss_mask.to(m.device);
   // Per-dimension weights of the loss (train.loss_weights by feature group, 1 elsewhere).
   torch::Tensor dim_weight = torch::ones({1, 1, dim});
-  for (const auto& [group, w] : to.loss_weights) {
-    if (!m.codec.layout().with_object() && group.rfind("object", 0) == 0) continue;
-    const motion::GroupSpan& span = m.codec.layout().Get(std::string_view(group));
-    dim_weight.narrow(2, span.offset, span.size).fill_(w);
+  for (const motion::GroupSpan& span : m.codec.layout().groups()) {
+    const auto it = to.loss_weights.find(std::string(span.name));
+    if (it != to.loss_weights.end()) dim_weight.narrow(2, span.offset, span.size).fill_(it->second);
   }
   const double weight_sum = dim_weight.sum().item<double>();
   if (weight_sum <= 0.0) Fail("generator: train.loss_weights leave every dimension at weight 0");

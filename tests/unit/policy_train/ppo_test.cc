@@ -118,13 +118,11 @@ TEST(Ppo, FineTuningKeepsADistilledStudentStanding) {
   EXPECT_GT(after.total, 0.9 * before.total);
 }
 
-// docs/policy.md: the student with every action shifted by 0.3 (bent at every joint) falls; PPO
-// from a fixed seed (DART_PPO_SEED, default 3). Run with --gtest_also_run_disabled_tests.
 // The proof of learning: the standing student with every action shifted by +0.3 (bent at every
 // joint, it falls within a second) gets its return back up by 35 PPO iterations at lr 3e-4.
-// Measured (2026-12-24, DART_PPO_SEED=N): x1.92 with the fixed seed 3; x1.53, 1.21, 1.29, 1.31,
-// 1.44, 2.23 with seeds 4-9. The bar, x1.15, is below the lowest seed: another CPU's BLAS
-// rounds differently and the run then diverges like another seed would.
+// Measured (2026-12-24; DART_PPO_SEED=N picks another seed): x1.92 with the fixed seed 3; x1.53,
+// 1.21, 1.29, 1.31, 1.44, 2.23 with seeds 4-9. The bar, x1.15, is below the lowest seed: another
+// CPU's BLAS rounds differently and the run then diverges like another seed would.
 TEST(Ppo, FineTuningRaisesTheReturnOfAShiftedStudent) {
   const std::vector<TrainingClip> clips = {{"stand", StandingClip(200), {}, nullptr}};
   policy::MlpPolicy p = test_support::StandingStudent(clips);
