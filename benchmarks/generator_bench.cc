@@ -11,6 +11,9 @@
 // shared demo. Skips when the demo is not there. `peak_rss_MB`: the process's peak resident
 // memory after each benchmark (training runs first). 5 repetitions; read the medians.
 //
+// `threads`: the generator's `threads` option (0: the machine's cores, the default; 1: the whole
+// batch on one thread): the batch cut into one shard per thread, each with single-threaded BLAS.
+//
 // With the generator commands' malloc settings (generator::TuneMallocForTensors; set
 // DART_BENCH_DEFAULT_MALLOC=1 for glibc's defaults).
 //
@@ -84,7 +87,8 @@ void BM_TrainTokens(benchmark::State& state) {
   }
   const dart::motion::Clip& clip = in->clip;
   const dart::tasks::Task* task = in->task.get();
-  const gen::GeneratorOptions o = BenchOptions();
+  gen::GeneratorOptions o = BenchOptions();
+  o.threads = static_cast<int>(state.range(0));
   const double o_rows = o.history + o.horizon;
   gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);  // warm-up (and the statistics)
@@ -105,7 +109,12 @@ void BM_TrainTokens(benchmark::State& state) {
   state.counters["of_matmul"] = model_gflops / matmul;
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
-BENCHMARK(BM_TrainTokens)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainTokens)
+    ->ArgNames({"threads"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 void BM_SampleDdim10(benchmark::State& state) {
   const std::optional<BenchInputs> in = LoadInputs(state);
@@ -120,6 +129,7 @@ void BM_SampleDdim10(benchmark::State& state) {
   if (state.range(1) > 0) {
     o.sample.max_batch = static_cast<int>(state.range(1));
   }
+  o.threads = static_cast<int>(state.range(2));
   gen::Generator g(o, in->codec, *task);
   g.Train({clip}, *task);
   const auto windows = dart::motion::SegmentClip(clip, g.codec(), o.TrainWindows());
@@ -155,14 +165,15 @@ void BM_SampleDdim10(benchmark::State& state) {
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
 BENCHMARK(BM_SampleDdim10)
-    ->ArgNames({"batch", "max_batch"})
-    ->Args({1, 0})
-    ->Args({8, 0})
-    ->Args({16, 0})
-    ->Args({32, 0})
-    ->Args({64, 0})
-    ->Args({16, 16})
-    ->Args({64, 64})
+    ->ArgNames({"batch", "max_batch", "threads"})
+    ->Args({1, 0, 0})
+    ->Args({8, 0, 0})
+    ->Args({8, 0, 1})
+    ->Args({16, 0, 0})
+    ->Args({32, 0, 0})
+    ->Args({64, 0, 0})
+    ->Args({16, 16, 0})
+    ->Args({64, 64, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 

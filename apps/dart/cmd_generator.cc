@@ -367,8 +367,8 @@ void AddEvaluate(CLI::App& group) {
       for (const auto& o : a->f.overrides) {
         if (!generator::Generator::IsSamplingOverride(o)) {
           Fail(
-              "--set {}: only sample.*, diffusion.guidance and diffusion.ddim_steps can change "
-              "on a trained checkpoint",
+              "--set {}: only sample.*, diffusion.guidance, diffusion.ddim_steps and threads can "
+              "change on a trained checkpoint",
               o);
         }
         cfg.ApplyOverride(o);

@@ -21,9 +21,9 @@ model:
   flat_layers: 4
 
 train:
-  # Measured (docs/generator.md, "The full budget"): uncontended, 1,500 steps take 275 s on the
-  # 2-core machine with the allocator settings the generator commands apply, so 9,000 steps take
-  # about 28 minutes (29.2 min in a partly contended run), inside the issue's 60. A half-cosine
+  # Measured (docs/generator.md, "Speed"): uncontended, 1,500 steps on the four pick-and-place
+  # seeds take 114 s on the 2-core machine with the batch in shards on both cores (`threads`;
+  # 213 s before), so 9,000 steps take about 11.5 minutes, inside the issue's 60. A half-cosine
   # learning rate to 9,000 steps tracked 6 of 20 novel-goal clips to the end in physics against 2
   # of 20 at a constant 1e-3 (6,000 steps).
   steps: 9000

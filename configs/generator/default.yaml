@@ -5,6 +5,11 @@
 # Where the network runs: cpu | cuda | auto (cuda when this libtorch has a CUDA device). Chosen
 # once, when the generator is built or loaded.
 device: cpu
+# On the CPU: threads of training and sampling (0: OMP_NUM_THREADS when set, else the cores). The batch is cut into one
+# shard per thread, each computed with single-threaded BLAS and torch ops (at the CPU profile's
+# sizes 2x faster than both cores inside every product; docs/generator.md "Speed"). A trained
+# checkpoint can change it (`--set threads=N`).
+threads: 0
 
 window:
   history: 10    # h: history frames each segment is conditioned on (its last one is t0)

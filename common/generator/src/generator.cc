@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "dart/core/error.h"
+#include "dart/generator/cpu_shards.h"
 #include "dart/motion/mirror.h"
 #include "dart/motion/smooth.h"
 #include "dit.h"
@@ -23,6 +25,27 @@ namespace dart::generator {
 namespace {
 
 constexpr double kStdFloor = 1e-2;
+
+// Each parameter's gradient += the shards' gradients (in shard order; a shard that did not use
+// a parameter has none).
+void AddShardGradients(const std::vector<torch::Tensor>& params,
+                       const std::vector<std::vector<torch::Tensor>>& shard_grads) {
+  torch::NoGradGuard guard;
+  for (size_t p = 0; p < params.size(); ++p) {
+    torch::Tensor sum;
+    for (const std::vector<torch::Tensor>& grads : shard_grads) {
+      if (!grads[p].defined()) continue;
+      sum = sum.defined() ? sum + grads[p] : grads[p];
+    }
+    if (!sum.defined()) continue;
+    torch::Tensor& grad = params[p].mutable_grad();
+    if (grad.defined()) {
+      grad.add_(sum);
+    } else {
+      grad = sum.clone();  // its own storage (a shard's gradient may be a view), as backward's
+    }
+  }
+}
 
 }  // namespace
 
@@ -51,13 +74,15 @@ void Generator::SetSamplingOptions(const GeneratorOptions& options) {
   o.sample = options.sample;
   o.diffusion.guidance = options.diffusion.guidance;
   o.diffusion.ddim_steps = options.diffusion.ddim_steps;
+  o.threads = options.threads;
   o.Validate();
   impl_->options = o;
 }
 bool Generator::IsSamplingOverride(const std::string& override_text) {
   return override_text.rfind("sample.", 0) == 0 ||
          override_text.rfind("diffusion.guidance=", 0) == 0 ||
-         override_text.rfind("diffusion.ddim_steps=", 0) == 0;
+         override_text.rfind("diffusion.ddim_steps=", 0) == 0 ||
+         override_text.rfind("threads=", 0) == 0;
 }
 void Generator::SetTrainSteps(int steps) {
   if (steps < 0) Fail("generator: training steps must be >= 0, got {}", steps);
@@ -188,6 +213,16 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
   if (weight_sum <= 0.0) Fail("generator: train.loss_weights leave every dimension at weight 0");
   dim_weight = dim_weight.to(m.device);
 
+  const double loss_denominator = loss_mask.sum().item<double>() * b * weight_sum;
+  // The batch in shards on CPU threads, each shard's gradient by its own backward pass, summed in
+  // shard order (so a run does not depend on which thread finishes first).
+  std::optional<SingleThreadedMath> single;
+  if (!m.device.is_cuda()) single.emplace();
+  const CpuShards shards(m.Threads(), b);
+  const std::vector<torch::Tensor> params = m.model->parameters();
+  std::vector<torch::Tensor> shard_loss(static_cast<size_t>(shards.count()));
+  std::vector<std::vector<torch::Tensor>> shard_grads(static_cast<size_t>(shards.count()));
+
   TrainReport report;
   report.windows = n;
   const auto t0 = std::chrono::steady_clock::now();
@@ -219,15 +254,25 @@ TrainReport Generator::Train(const std::vector<motion::Clip>& clips, const tasks
     const torch::Tensor cond = data_cond.index_select(0, ti);
     const torch::Tensor ab = m.AlphaOfLevels(level);
     const torch::Tensor xt = torch::sqrt(ab) * x0 + torch::sqrt(1 - ab) * torch::randn_like(x0);
-    const torch::Tensor pred = m.model->forward(xt, level, tmain, cond, tdrop);
-    const torch::Tensor loss =
-        ((pred - x0).square() * loss_mask * dim_weight).sum() / (loss_mask.sum() * b * weight_sum);
+    shards.Run([&](int k) {
+      const auto part = [&](const torch::Tensor& t) {
+        return t.narrow(0, shards.begin(k), shards.size(k));
+      };
+      const torch::Tensor pred =
+          m.model->forward(part(xt), part(level), part(tmain), part(cond), part(tdrop));
+      const auto i = static_cast<size_t>(k);
+      shard_loss[i] =
+          ((pred - part(x0)).square() * loss_mask * dim_weight).sum() / loss_denominator;
+      shard_grads[i] = torch::autograd::grad({shard_loss[i]}, params, {}, false, false, true);
+    });
     const double lr = ScheduledLr(to, s);
     for (auto& group : m.optimizer->param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     }
     m.optimizer->zero_grad();
-    loss.backward();
+    torch::Tensor loss = shard_loss[0].detach();
+    for (size_t i = 1; i < shard_loss.size(); ++i) loss = loss + shard_loss[i].detach();
+    AddShardGradients(params, shard_grads);
     torch::nn::utils::clip_grad_norm_(m.model->parameters(), 1.0);
     m.optimizer->step();
     {
@@ -285,6 +330,9 @@ std::vector<motion::RowMatrix> Generator::SampleWindows(
            histories[b].rows(), histories[b].cols(), b);
     }
   }
+  // The denoiser's batches in shards on CPU threads (Impl::ShardedForward).
+  std::optional<SingleThreadedMath> single;
+  if (!m.device.is_cuda()) single.emplace();
   const auto chunk = static_cast<size_t>(m.options.sample.max_batch);
   if (histories.size() > chunk) {
     // In runs of max_batch windows (each window's sample depends only on its own inputs).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dart/core/error.h"
+#include "dart/generator/cpu_shards.h"
 #include "dart/generator/generator.h"
 #include "dit.h"
 
@@ -135,20 +136,41 @@ struct Generator::Impl {
     return alpha_table.index_select(0, per_dim.flatten()).view(per_dim.sizes());
   }
 
+  // Threads of the batch's shards (options.threads; one on a GPU).
+  int Threads() const { return device.is_cuda() ? 1 : ResolveThreads(options.threads); }
+
+  // net's forward over the batch in shards on Threads() threads (in the caller's autograd
+  // mode), concatenated.
+  torch::Tensor ShardedForward(DenoiserImpl& net, const torch::Tensor& x,
+                               const torch::Tensor& level, const torch::Tensor& main,
+                               const torch::Tensor& cond, const torch::Tensor& drop) const {
+    const CpuShards shards(Threads(), x.size(0));
+    if (shards.count() == 1) return net.forward(x, level, main, cond, drop);
+    std::vector<torch::Tensor> parts(static_cast<size_t>(shards.count()));
+    shards.Run([&](int s) {
+      const auto part = [&](const torch::Tensor& t) {
+        return t.narrow(0, shards.begin(s), shards.size(s));
+      };
+      parts[static_cast<size_t>(s)] =
+          net.forward(part(x), part(level), part(main), part(cond), part(drop));
+    });
+    return torch::cat(parts, 0);
+  }
+
   // x0 of the EMA model, guided: x0_u + w (x0_c - x0_u).
   torch::Tensor GuidedX0(const torch::Tensor& x, const torch::Tensor& level,
                          const torch::Tensor& main, const torch::Tensor& cond, double w,
                          bool unconditional) {
     const auto bool_opts = torch::TensorOptions().dtype(torch::kBool).device(device);
     if (unconditional) {
-      return ema->forward(x, level, main, cond, torch::ones({x.size(0)}, bool_opts));
+      return ShardedForward(*ema, x, level, main, cond, torch::ones({x.size(0)}, bool_opts));
     }
     const int64_t b = x.size(0);
     const torch::Tensor drop =
         torch::cat({torch::zeros({b}, bool_opts), torch::ones({b}, bool_opts)});
     const torch::Tensor out =
-        ema->forward(torch::cat({x, x}), torch::cat({level, level}), torch::cat({main, main}),
-                     torch::cat({cond, cond}), drop);
+        ShardedForward(*ema, torch::cat({x, x}), torch::cat({level, level}),
+                       torch::cat({main, main}), torch::cat({cond, cond}), drop);
     const torch::Tensor xc = out.narrow(0, 0, b), xu = out.narrow(0, b, b);
     return xu + w * (xc - xu);
   }

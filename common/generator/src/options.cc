@@ -107,6 +107,7 @@ GeneratorOptions GeneratorOptions::FromConfig(const Config& config) {
   o.remaining_goal = window.GetBool("remaining_goal", o.remaining_goal);
 
   o.device = config.GetEnum("device", {"cpu", "cuda", "auto"}, o.device);
+  o.threads = static_cast<int>(config.GetInt("threads", o.threads, Range::Between(0, 1024)));
   config.CheckNoUnknownKeys();
   o.Validate();
   return o;
@@ -124,6 +125,7 @@ std::string LossWeightsYaml(const std::map<std::string, double>& weights) {
 std::string GeneratorOptions::ToYaml() const {
   return fmt::format(
       "device: {}\n"
+      "threads: {}\n"
       "window: {{history: {}, horizon: {}, remaining_goal: {}}}\n"
       "model: {{architecture: {}, width: {}, heads: {}, global_layers: {}, local_layers: {}, "
       "flat_layers: {}, mlp_ratio: {}, dropout: {}}}\n"
@@ -136,7 +138,7 @@ std::string GeneratorOptions::ToYaml() const {
       "{}, rest_motion: {}, "
       "rest_speed: {}, rest_time: {}, rest_on_floor: {}, smooth_sigma: {}, ground: {}, max_batch: "
       "{}}}\n",
-      device, history, horizon, remaining_goal,
+      device, threads, history, horizon, remaining_goal,
       model.architecture == Architecture::kFlat ? "flat" : "dual", model.width, model.heads,
       model.global_layers, model.local_layers, model.flat_layers, model.mlp_ratio, model.dropout,
       diffusion.train_steps, diffusion.ddim_steps, diffusion.unmask_prob, diffusion.unmask_fraction,

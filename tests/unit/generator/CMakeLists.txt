@@ -1,5 +1,5 @@
 dart_test(generator_test
-  SOURCES tokens_test.cc generator_test.cc ablation_test.cc schedule_test.cc
+  SOURCES tokens_test.cc generator_test.cc ablation_test.cc schedule_test.cc threads_test.cc
   DEPS dart::generator dart::tasks dart::motion dart::robot dart::core)
 
 # The `dart` binary end to end (train -> generate -> attention) with a tiny network.

@@ -149,7 +149,7 @@ TEST(GeneratorCli, TrainGenerateAttention) {
                " --task pick_place -o " + (dir / "ev").string() + " --set train.lr=0.1",
            dir);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("only sample.*, diffusion.guidance and diffusion.ddim_steps"),
+  EXPECT_NE(r.output.find("only sample.*, diffusion.guidance, diffusion.ddim_steps and threads"),
             std::string::npos)
       << r.output;
   fs::remove_all(dir);

@@ -7,8 +7,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <utility>
 
 #include "dart/motion/clip_io.h"
 #include "dart/robot/robot_model.h"
@@ -410,6 +413,57 @@ TEST(Generator, RemainingGoalIsWhatIsLeftInTheAnchorHeadingFrame) {
   EXPECT_EQ(gen.SampleWindow(hist, c, 1).rows(), o.history + o.horizon);
   ExpectError([&] { gen.SampleWindow(hist, c.head(8), 1); }, {"window.remaining_goal"});
   EXPECT_GT(gen.Generate(PickPlace(), goal, DemoPart(1), 1).frames(), 1);
+}
+
+TEST(Generator, TrainingAndSamplingInShardsMatchOneThread) {
+  // The batch in 3 shards on 3 threads (each with single-threaded BLAS, the gradients summed in
+  // shard order) trains the same model as one thread, up to float rounding, and samples the
+  // same windows; the same thread count twice gives identical results.
+  const auto train = [](int threads) {
+    GeneratorOptions o = TinyOptions();
+    o.train.steps = 30;
+    o.train.log_every = 10;
+    o.threads = threads;
+    auto gen = std::make_unique<Generator>(o, Codec(), PickPlace());
+    const TrainReport r = gen->Train({DemoPart(80)}, PickPlace());
+    return std::make_pair(std::move(gen), r.losses);
+  };
+  const auto [one, one_losses] = train(1);
+  const auto [three, three_losses] = train(3);
+  const auto [again, again_losses] = train(3);
+  ASSERT_EQ(one_losses.size(), 3u);
+  ASSERT_EQ(three_losses.size(), one_losses.size());
+  for (size_t i = 0; i < one_losses.size(); ++i) {
+    std::printf("loss at step %zu: 1 thread %.7f, 3 threads %.7f (relative difference %.1e)\n",
+                10 * (i + 1), one_losses[i], three_losses[i],
+                std::abs(three_losses[i] / one_losses[i] - 1.0));
+    EXPECT_NEAR(three_losses[i], one_losses[i], 1e-6 * one_losses[i])  // measured 4e-8
+        << "log point " << i;
+    EXPECT_EQ(again_losses[i], three_losses[i]);
+  }
+  const motion::Window w =
+      motion::SegmentClip(DemoPart(80), one->codec(), one->options().TrainWindows())[3];
+  const motion::RowMatrix hist = w.features.topRows(one->options().history);
+  const Eigen::VectorXd c = WindowCondition(PickPlace(), PickPlace().AchievedGoal(DemoPart(80)),
+                                            DemoPart(80), w.anchor_frame);
+  const std::vector<motion::RowMatrix> hists(5, hist);
+  const std::vector<Eigen::VectorXd> conds(5, c);
+  const std::vector<uint64_t> seeds = {1, 2, 3, 4, 5};
+  const std::vector<motion::RowMatrix> by_one = one->SampleWindows(hists, conds, seeds);
+  const std::vector<motion::RowMatrix> by_three = three->SampleWindows(hists, conds, seeds);
+  GeneratorOptions sampling = one->options();
+  sampling.threads = 2;  // the same weights sampled in 2 shards
+  one->SetSamplingOptions(sampling);
+  EXPECT_EQ(one->options().threads, 2);
+  const std::vector<motion::RowMatrix> one_by_two = one->SampleWindows(hists, conds, seeds);
+  double max_diff = 0.0;
+  for (size_t b = 0; b < seeds.size(); ++b) {
+    EXPECT_LT((one_by_two[b] - by_one[b]).cwiseAbs().maxCoeff(), 1e-5) << "window " << b;
+    max_diff = std::max(max_diff, (by_three[b] - by_one[b]).cwiseAbs().maxCoeff());
+  }
+  std::printf("largest difference of the samples, 3 threads' model vs 1: %.2e\n", max_diff);
+  EXPECT_LT(max_diff, 1e-5);  // measured 6e-7
+  EXPECT_TRUE(Generator::IsSamplingOverride("threads=1"));
 }
 
 TEST(Generator, FlatVariantTrains) {

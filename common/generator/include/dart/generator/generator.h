@@ -84,7 +84,8 @@ class Generator {
   // Length limit and goal test of Generate (the rest of the options are fixed by the weights).
   void SetSampleOptions(const SampleOptions& sample);
   // Everything of `options` that acts only at sampling time: sample.*, diffusion.guidance and
-  // diffusion.ddim_steps (the number of DDIM steps, within the trained noise levels).
+  // diffusion.ddim_steps (the number of DDIM steps, within the trained noise levels), and the
+  // machine's side: threads.
   void SetSamplingOptions(const GeneratorOptions& options);
   // Whether a `key=value` override names one of those keys (what a trained checkpoint can change).
   static bool IsSamplingOverride(const std::string& override_text);

@@ -113,6 +113,10 @@ struct GeneratorOptions {
   // and a different one in every window along a clip, where the goal itself is one per clip.
   bool remaining_goal = false;
   std::string device = "cpu";  // cpu | cuda | auto (cuda when available)
+  // On the CPU: threads of training and sampling (0: OMP_NUM_THREADS when set, else the
+  // machine's cores). Each cuts its batch into one shard per thread and runs every shard with
+  // single-threaded BLAS and torch ops (dart/generator/cpu_shards.h).
+  int threads = 0;
 
   // Reads a generator YAML (all keys optional, defaults above); unknown keys are errors.
   static GeneratorOptions FromConfig(const Config& config);
