@@ -1,5 +1,6 @@
-// A progress bar on stderr for long work: "label [=====>    ] 42/100 1.2s eta 1.6s".
-// Quiet when stderr is not a terminal unless forced; thread-safe Tick().
+// Progress of long work on stderr: on a terminal a bar, "label [=====>    ] 42/100 1.2s eta 1.6s";
+// otherwise (a log file) one line per tenth done, "label: 50/100 (50 %) 60.2 s, eta 60.1 s", so
+// an hour of training in a log says how far it is. `enabled` false: silent. Thread-safe Tick().
 #pragma once
 
 #include <atomic>
@@ -24,6 +25,8 @@ class Progress {
   int64_t total_;
   std::atomic<int64_t> done_{0};
   bool enabled_;
+  bool terminal_;
+  int64_t logged_tenths_ = 0;  // not a terminal: the tenths already written
   bool finished_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
