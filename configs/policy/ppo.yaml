@@ -19,6 +19,8 @@ max_grad_norm: 1.0
 init_std: 0.1                 # action noise (units of the action scale) at the start
 critic_hidden: [512, 256, 128]
 critic_pretrain_iterations: 10   # the critic alone first, on the returns of the policy as it is
+reward_leg_weight: 0.0        # > 0: + weight x exp(-mean leg-joint error^2 / sigma^2) per step,
+reward_leg_sigma: 0.04        # the fitness's R_leg (rad) as a reward term
 box_mass_scale_min: 0.8       # randomisation per episode: the box's mass and friction scaled,
 box_mass_scale_max: 1.2
 box_friction_scale_min: 0.8

@@ -76,6 +76,8 @@ PpoOptions PpoOptions::FromConfig(const Config& s) {
     }
   }
   i("critic_pretrain_iterations", o.critic_pretrain_iterations, 0, 1e6);
+  d("reward_leg_weight", o.reward_leg_weight, 0, 100);
+  d("reward_leg_sigma", o.reward_leg_sigma, 1e-3, 10);
   d("box_mass_scale_min", o.box_mass_scale_min, 0.1, 10);
   d("box_mass_scale_max", o.box_mass_scale_max, 0.1, 10);
   d("box_friction_scale_min", o.box_friction_scale_min, 0.1, 10);

@@ -313,6 +313,12 @@ class VecEnvs {
       for (int j = 0; j < kJoints; ++j) rate += std::pow(a[j] - e.last_action[j], 2);
       r -= 0.1 * rate;
       const sim::JointVector q = s.pd().JointPositions(d);
+      if (options_.reward_leg_weight > 0) {
+        constexpr int kLegJoints = 12;  // the first 12 of the canonical order, as the fitness's
+        double leg = 0;
+        for (int j = 0; j < kLegJoints; ++j) leg += std::pow(q[j] - k.joint_pos(t, j), 2);
+        r += options_.reward_leg_weight * gauss(leg / kLegJoints, options_.reward_leg_sigma);
+      }
       double beyond = 0;
       for (int j = 0; j < kJoints; ++j) {
         const auto& jt = s.joints()[j];

@@ -54,6 +54,12 @@ struct PpoOptions {
   double init_std = 0.1;  // of the actions (units of the action scale) at the start
   std::vector<int> critic_hidden = {512, 256, 128};
   int critic_pretrain_iterations = 10;
+  // A reward term beside BeyondMimic's, for the fitness product's leg term: weight x
+  // exp(-mean over the 12 leg joints of (q - q_ref)^2 / sigma^2) per step (0: none). BeyondMimic's
+  // terms track bodies, not joints; the fitness's R_leg (sigma 0.04 rad) is what fell most when
+  // PPO fine-tuned a distilled student (docs/policy.md).
+  double reward_leg_weight = 0.0;
+  double reward_leg_sigma = 0.04;  // rad
   // Randomisation (1 / 0 ranges turn a term off).
   double box_mass_scale_min = 0.8, box_mass_scale_max = 1.2;
   double box_friction_scale_min = 0.8, box_friction_scale_max = 1.2;
