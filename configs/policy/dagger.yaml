@@ -21,3 +21,4 @@ start_sampling: uniform       # adaptive: BeyondMimic's, more starts in the 1 s 
 adaptive_alpha: 0.2           # the EMA's weight of each round's falls (a step per round)
 adaptive_uniform_ratio: 0.1   # the uniform share of the start weights
 adaptive_bin_frames: 50       # frames per bin
+start_first_frame_share: 0.0  # the share of starts at frame 0 of a clip (as the evaluator starts)

@@ -15,6 +15,8 @@ StartSamplingOptions StartSamplingOptions::FromConfig(const Config& s, double de
       s.GetDouble("adaptive_uniform_ratio", o.uniform_ratio, Range::Between(1e-9, 1e9));
   o.bin_frames =
       static_cast<int>(s.GetInt("adaptive_bin_frames", o.bin_frames, Range::Between(1, 1e6)));
+  o.first_frame_share =
+      s.GetDouble("start_first_frame_share", o.first_frame_share, Range::Between(0, 1));
   return o;
 }
 
@@ -44,6 +46,11 @@ double StartSampler::Weight(size_t clip, size_t bin) const {
 EpisodeStart StartSampler::Sample(std::mt19937_64& rng) const {
   EpisodeStart s;
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  // (Drawn only when asked for, so that a share of 0 leaves the draws below as they were.)
+  if (options_.first_frame_share > 0 && u(rng) < options_.first_frame_share) {
+    s.clip = static_cast<int>(std::uniform_int_distribution<size_t>(0, frames_.size() - 1)(rng));
+    return s;  // frame 0
+  }
   if (!options_.adaptive) {
     // The draws the trainers made before this sampler existed (the same numbers).
     s.clip = static_cast<int>(std::uniform_int_distribution<size_t>(0, frames_.size() - 1)(rng));

@@ -33,6 +33,30 @@ std::array<double, 3> Draw(const StartSampler& s, int n, int lo, int hi) {
   return f;
 }
 
+TEST(StartSampler, AShareOfTheStartsAtTheFirstFrame) {
+  // share 1: every start at frame 0, the clips uniform; 0.5: about half at frame 0 (the rest
+  // uniform over 99 and 299 start frames, so frame 0 from them is rare), with either draw.
+  for (const bool adaptive : {false, true}) {
+    StartSamplingOptions o = Adaptive(1.0);
+    o.adaptive = adaptive;
+    o.first_frame_share = 1.0;
+    const StartSampler all({100, 300}, o);
+    std::mt19937_64 rng(3);
+    int clip1 = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const EpisodeStart e = all.Sample(rng);
+      EXPECT_EQ(e.frame, 0);
+      clip1 += e.clip;
+    }
+    EXPECT_NEAR(clip1 / 2000.0, 0.5, 0.05);
+    o.first_frame_share = 0.5;
+    const StartSampler half({100, 300}, o);
+    int first = 0;
+    for (int i = 0; i < 4000; ++i) first += half.Sample(rng).frame == 0 ? 1 : 0;
+    EXPECT_NEAR(first / 4000.0, 0.5 + 0.5 * (0.5 / 99 + 0.5 / 299), 0.03);  // binomial sd 0.008
+  }
+}
+
 TEST(StartSampler, UniformOverClipsAndFramesUntilEpisodesFail) {
   for (const bool adaptive : {false, true}) {
     StartSamplingOptions o = Adaptive(1.0);

@@ -7,8 +7,8 @@
 //   w(c, b) = f(c, b) + uniform_ratio / (clips * bins(c)),
 // then uniformly inside the bin. With one clip this is BeyondMimic's f(b) + uniform_ratio / bins
 // (its kernel of size 1: no smoothing across bins); with no failures it is uniform over clips and
-// over each clip's start frames. Sample may run on several threads at once; RecordFailure too (it locks);
-// Step alone.
+// over each clip's start frames. Sample may run on several threads at once; RecordFailure too (it
+// locks); Step alone.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +26,9 @@ struct StartSamplingOptions {
   double alpha = 0.001;        // key `adaptive_alpha`: the EMA's weight of each Step's counts
   double uniform_ratio = 0.1;  // key `adaptive_uniform_ratio`
   int bin_frames = 50;         // key `adaptive_bin_frames`: 1 s at 50 fps
+  // key `start_first_frame_share`: the probability of a start at frame 0 of a clip drawn
+  // uniformly (where the evaluator starts every reference), before either draw above; 0: none.
+  double first_frame_share = 0.0;
   // Reads the keys above from a trainer's options file (the caller checks for unknown keys).
   static StartSamplingOptions FromConfig(const Config& section, double default_alpha);
 };
