@@ -1,6 +1,6 @@
 # The motion generator sized for a workstation CPU (`dart generator train --config
-# configs/generator/cpu.yaml`, `dart generator ablate --config ...`, issue 16): the small network
-# of docs/generator.md, whose training fits the issue's 60-minute budget on the 2-core
+# configs/generator/cpu.yaml`, `dart generator ablate --config ...`, issue 16): a network (128
+# wide, 2 + 2 layers) whose training fits the issue's 60-minute budget on the 2-core
 # development machine. configs/generator/default.yaml stays the GPU-sized profile. Keys not
 # given keep the defaults of options.h (default.yaml lists them all); docs/generator.md ("A
 # generator on a CPU") has the measurements behind these values.
@@ -14,7 +14,10 @@ window:
 
 model:
   architecture: dual
-  width: 64
+  # 128 wide (4 heads of 32): on 100 novel pick-and-place goals success 0.66 -> 0.88, G.Err 0.165
+  # -> 0.120 m, tracked to the end 0.86 -> 0.82 against 64 wide, 9,000 steps in 35.8 (contended)
+  # training minutes (docs/generator.md, "A wider network").
+  width: 128
   heads: 4
   global_layers: 2
   local_layers: 2
@@ -22,8 +25,9 @@ model:
 
 train:
   # Measured (docs/generator.md, "Speed"): uncontended, 1,500 steps on the four pick-and-place
-  # seeds take 114 s on the 2-core machine with the batch in shards on both cores (`threads`;
-  # 213 s before), so 9,000 steps take about 11.5 minutes, inside the issue's 60. A half-cosine
+  # seeds take 114 s at width 64 on the 2-core machine with the batch in shards on both cores
+  # (`threads`; 213 s before); at width 128 9,000 steps took 35.8 minutes beside other work,
+  # inside the issue's 60. A half-cosine
   # learning rate to 9,000 steps tracked 6 of 20 novel-goal clips to the end in physics against 2
   # of 20 at a constant 1e-3 (6,000 steps).
   steps: 9000

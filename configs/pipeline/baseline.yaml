@@ -25,6 +25,10 @@ generator:
   config: generator/cpu.yaml  # as default.yaml: the cpu profile, pretrained 3,000 steps
   set:
     train.log_every: 20
+    # 64 wide, as the main job was timed (docs/pipeline.md): cpu.yaml's 128 is kinematically
+    # better on 100 goals (success 0.88 vs 0.66) but trains about 3x slower (9,000 steps: 35.8
+    # minutes beside other work, 11.4 idle at 64; docs/generator.md).
+    model.width: 64
   pretrain_steps: 3000
   steps_per_iteration: 0     # no retraining: the generator is trained once, on the seeds
   batch: 8

@@ -109,7 +109,7 @@ TEST(GeneratorMirror, TrainsOnTwiceTheWindows) {
 TEST(GeneratorOptions, CpuProfileAndTheNewKeys) {
   const GeneratorOptions cpu = GeneratorOptions::FromConfig(
       Config::Load(std::string(DART_SOURCE_DIR) + "/configs/generator/cpu.yaml"));
-  EXPECT_EQ(cpu.model.width, 64);
+  EXPECT_EQ(cpu.model.width, 128);
   EXPECT_GT(cpu.train.steps, 0);
   EXPECT_DOUBLE_EQ(cpu.sample.smooth_sigma, 3.0);
   EXPECT_TRUE(cpu.remaining_goal);

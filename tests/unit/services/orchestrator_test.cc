@@ -32,7 +32,7 @@ TEST(PipelineOptions, ReadsTheShippedConfigurations) {
   const PipelineOptions def =
       PipelineOptions::Load(ConfigPath("pipeline/default.yaml").string(), {});
   EXPECT_EQ(def.task, "pick_place");
-  EXPECT_EQ(def.generator.model.width, 64);  // generator/cpu.yaml
+  EXPECT_EQ(def.generator.model.width, 64);  // generator/cpu.yaml, set to 64 wide
   EXPECT_TRUE(def.generator.remaining_goal);
   EXPECT_TRUE(def.generator.train.mirror);
   EXPECT_EQ(def.pretrain_steps, 3000);
