@@ -9,20 +9,14 @@
 #include <thread>
 #include <vector>
 
-#include "dart/core/blas_check.h"
-
 namespace dart::generator {
 
-SingleThreadedMath::SingleThreadedMath()
-    : blas_before_(SetBlasThreads(1)), torch_before_(at::get_num_threads()) {
+SingleThreadedMath::SingleThreadedMath() : torch_before_(at::get_num_threads()) {
   // New threads take torch's count from this setting (at their first parallel op).
   at::set_num_threads(1);
 }
 
-SingleThreadedMath::~SingleThreadedMath() {
-  at::set_num_threads(std::max(1, torch_before_));
-  if (blas_before_ > 0) SetBlasThreads(blas_before_);
-}
+SingleThreadedMath::~SingleThreadedMath() { at::set_num_threads(std::max(1, torch_before_)); }
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;

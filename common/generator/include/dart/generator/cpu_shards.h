@@ -1,11 +1,14 @@
-// A batch split over CPU threads. At the generator's sizes (width 64: matrices 16-256 wide) one
-// thread of OpenBLAS and torch per call is faster than both cores inside every call (OpenBLAS's
+// A batch split over CPU threads. At the generator's CPU sizes (measured at width 64: matrices
+// 16-256 wide) one thread of OpenBLAS and torch per call is faster than both cores inside every
+// call (OpenBLAS's
 // threads wait by sched_yield between the many small products; docs/generator.md "Speed"), so
 // the batch is cut into one shard per thread instead, each shard's products single-threaded.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+
+#include "dart/core/blas_check.h"
 
 namespace dart::generator {
 
@@ -18,7 +21,7 @@ class SingleThreadedMath {
   SingleThreadedMath& operator=(const SingleThreadedMath&) = delete;
 
  private:
-  int blas_before_;
+  ScopedBlasThreads blas_{1};
   int torch_before_;
 };
 
