@@ -125,7 +125,7 @@ void RunPpoStage(const TrainArgs& a, policy::MlpPolicy& policy,
   if (!append) {
     csv << "iteration,critic_only,mean_reward,mean_return,mean_episode_s,episodes,falls,"
            "value_loss,surrogate,entropy,kl,lr,std,physics_s,network_s,update_s,wall_s,"
-           "start_concentration\n";
+           "start_concentration,anchor\n";
   }
   policy_train::TrainPpo(
       policy, clips, options, state,
@@ -133,18 +133,19 @@ void RunPpoStage(const TrainArgs& a, policy::MlpPolicy& policy,
         p.Save(a.output);
         csv << fmt::format(
                    "{},{},{:.6f},{:.5f},{:.3f},{},{},{:.6f},{:.6f},{:.4f},{:.6f},{:.2e},{:.4f},"
-                   "{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n",
+                   "{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n",
                    r.iteration, r.critic_only ? 1 : 0, r.mean_reward, r.mean_return,
                    r.mean_episode_s, r.episodes, r.falls, r.value_loss, r.surrogate, r.entropy,
                    r.kl, r.lr, r.std, r.physics_s, r.network_s, r.update_s, r.wall_s,
-                   r.start_concentration)
+                   r.start_concentration, r.anchor)
             << std::flush;
         fmt::print(
             "iteration {:>4}{}: reward/step {:.4f}, return {:.3f} over {} episodes ({} falls, "
             "{:.2f} s), value loss {:.4f}, std {:.3f}; physics {:.1f} s, networks {:.1f} s, "
-            "update {:.1f} s\n",
+            "update {:.1f} s{}\n",
             r.iteration, r.critic_only ? " (critic)" : "", r.mean_reward, r.mean_return, r.episodes,
-            r.falls, r.mean_episode_s, r.value_loss, r.std, r.physics_s, r.network_s, r.update_s);
+            r.falls, r.mean_episode_s, r.value_loss, r.std, r.physics_s, r.network_s, r.update_s,
+            options.anchor_weight > 0 ? fmt::format(", anchor {:.5f}", r.anchor) : "");
         std::fflush(stdout);
       });
   fmt::print("wrote {}, {} and {}\n", a.output, state.string(), log.string());

@@ -21,6 +21,8 @@ critic_hidden: [512, 256, 128]
 critic_pretrain_iterations: 10   # the critic alone first, on the returns of the policy as it is
 reward_leg_weight: 0.0        # > 0: + weight x exp(-mean leg-joint error^2 / sigma^2) per step,
 reward_leg_sigma: 0.04        # the fitness's R_leg (rad) as a reward term
+anchor_weight: 0.0            # > 0: + weight x mean (mu - mu_start)^2 in the actor's loss: the
+                              # actor kept near the one the run started from (the distilled one)
 box_mass_scale_min: 0.8       # randomisation per episode: the box's mass and friction scaled,
 box_mass_scale_max: 1.2
 box_friction_scale_min: 0.8

@@ -78,6 +78,7 @@ PpoOptions PpoOptions::FromConfig(const Config& s) {
   i("critic_pretrain_iterations", o.critic_pretrain_iterations, 0, 1e6);
   d("reward_leg_weight", o.reward_leg_weight, 0, 100);
   d("reward_leg_sigma", o.reward_leg_sigma, 1e-3, 10);
+  d("anchor_weight", o.anchor_weight, 0, 1e6);
   d("box_mass_scale_min", o.box_mass_scale_min, 0.1, 10);
   d("box_mass_scale_max", o.box_mass_scale_max, 0.1, 10);
   d("box_friction_scale_min", o.box_friction_scale_min, 0.1, 10);
@@ -105,6 +106,7 @@ class Learner {
         n_obs_(policy.observation_size()),
         n_critic_(CriticObservationSize()),
         actor_(policy),
+        anchor_(policy),
         critic_(n_critic_, o.critic_hidden),
         log_std_(torch::full({kJoints}, std::log(o.init_std), torch::requires_grad())),
         obs_mean_(torch::from_blob(const_cast<float*>(policy.normalizer().mean.data()), {n_obs_})
@@ -175,7 +177,13 @@ class Learner {
     adv = (adv - adv.mean()) / (adv.std() + 1e-8);
     const torch::Tensor x_actor = ActorInput(obs.data(), n);
     const torch::Tensor x_critic = CriticInput(critic_obs.data(), n);
-    double vsum = 0, ssum = 0, esum = 0, ksum = 0;
+    // The start actor's mean actions on these states (fixed during the update).
+    torch::Tensor mu_start;
+    if (o_.anchor_weight > 0 && !row.critic_only) {
+      torch::NoGradGuard g;
+      mu_start = anchor_.forward(x_actor);
+    }
+    double vsum = 0, ssum = 0, esum = 0, ksum = 0, asum = 0;
     int batches = 0;
     const int64_t mb = std::max<int64_t>(1, n / o_.minibatches);
     for (int epoch = 0; epoch < o_.epochs; ++epoch) {
@@ -190,7 +198,7 @@ class Learner {
             torch::max((v - ret).pow(2), (v_clipped - ret).pow(2)).mean();
         torch::Tensor loss = o_.value_coef * value_loss;
         torch::Tensor surrogate = torch::zeros({}), entropy = torch::zeros({}),
-                      kl = torch::zeros({});
+                      kl = torch::zeros({}), anchor = torch::zeros({});
         if (!row.critic_only) {
           const torch::Tensor mu = actor_.forward(x_actor.index_select(0, idx));
           const torch::Tensor logp = LogProb(acts.index_select(0, idx), mu);
@@ -201,6 +209,10 @@ class Learner {
           entropy = (log_std_ + 0.5 * std::log(2 * M_PI * M_E)).sum();
           kl = (old - logp).mean();
           loss = loss + surrogate - o_.entropy_coef * entropy;
+          if (mu_start.defined()) {
+            anchor = (mu - mu_start.index_select(0, idx)).pow(2).mean();
+            loss = loss + o_.anchor_weight * anchor;
+          }
         }
         actor_opt_->zero_grad();
         critic_opt_->zero_grad();
@@ -216,6 +228,7 @@ class Learner {
         ssum += surrogate.item<double>();
         esum += entropy.item<double>();
         ksum += kl.item<double>();
+        asum += anchor.item<double>();
         ++batches;
       }
     }
@@ -224,6 +237,7 @@ class Learner {
     row.surrogate = ssum / nb;
     row.entropy = esum / nb;
     row.kl = ksum / nb;
+    row.anchor = asum / nb;
     row.lr = lr_;
     row.std = log_std_.exp().mean().item<double>();
   }
@@ -259,6 +273,7 @@ class Learner {
   PpoOptions o_;
   int n_obs_, n_critic_;
   mutable ActorNet actor_;
+  ActorNet anchor_;  // the actor as the run started (not trained: its parameters not optimised)
   CriticNet critic_;
   torch::Tensor log_std_, obs_mean_, obs_std_;
   policy::Normalizer critic_norm_;

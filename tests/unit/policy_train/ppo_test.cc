@@ -1,6 +1,7 @@
 // PPO fine-tuning (dart::policy_train::TrainPpo): the critic's pre-training fits the returns and
 // leaves the actor as it is; fine-tuning a distilled student keeps it standing (the purpose of
-// pre-training the critic: the actor is not wrecked at the start); PPO raises the return of a
+// pre-training the critic: the actor is not wrecked at the start), and at ten times the rate with
+// the anchor towards the starting actor; PPO raises the return of a
 // student whose actions were shifted off (the proof of learning, docs/policy.md); the state file
 // carries the critic and the action noise into a resumed run; the options are read by name.
 #include "dart/policy_train/ppo.h"
@@ -118,6 +119,31 @@ TEST(Ppo, FineTuningKeepsADistilledStudentStanding) {
   EXPECT_GT(after.total, 0.9 * before.total);
 }
 
+// The anchor (anchor_weight): at lr 3e-4, where the plain update wrecks the distilled student
+// (11.13 -> 7.25 above; 7.68 with this test's 25 iterations and weight 0), the term that keeps
+// the actor near the one it started from keeps it standing. Measured (2026-12-24): weight 10
+// 6.72 (too weak), 100 11.137 (mean squared deviation 9.2e-4 at the end), 300 11.142, 1000
+// 11.139 (1.6e-4).
+TEST(Ppo, AnAnchorKeepsADistilledStudentAtTenTimesTheRate) {
+  const std::vector<TrainingClip> clips = {{"stand", StandingClip(200), {}, nullptr}};
+  policy::MlpPolicy p = test_support::StandingStudent(clips);
+  PpoOptions o = SmallOptions();
+  o.iterations = 25;
+  o.lr = 3e-4;
+  o.anchor_weight = 100;
+  const PolicyReturn before = MeanReturn(p, clips[0], o);
+  const std::vector<PpoIteration> rows = TrainPpo(p, clips, o);
+  Print(rows);
+  std::printf("anchor term at the end: %.6f\n", rows.back().anchor);
+  const PolicyReturn after = MeanReturn(p, clips[0], o);
+  std::printf("mean return from 8 starts: distilled %.4f (%.2f s), anchored %.4f (%.2f s)\n",
+              before.total, before.tracked_s, after.total, after.tracked_s);
+  EXPECT_FALSE(after.fell) << "fine-tuning wrecked the student";
+  EXPECT_GT(after.total, 0.9 * before.total);
+  EXPECT_EQ(rows.front().anchor, 0.0) << "no anchor term while only the critic learns";
+  EXPECT_GT(rows.back().anchor, 0.0);
+}
+
 // The proof of learning: the standing student with every action shifted by +0.3 (bent at every
 // joint, it falls within a second) gets its return back up by 35 PPO iterations at lr 3e-4.
 // Measured (2026-12-24; DART_PPO_SEED=N picks another seed): x1.92 with the fixed seed 3; x1.53,
@@ -144,9 +170,10 @@ TEST(Ppo, FineTuningRaisesTheReturnOfAShiftedStudent) {
 }
 
 TEST(Ppo, OptionsAreReadAndCheckedByName) {
-  const PpoOptions o = PpoOptions::FromConfig(
-      Config::Parse("iterations: 3\ncritic_hidden: [64, 32]\nenvs: 4\n", "ppo.yaml"));
+  const PpoOptions o = PpoOptions::FromConfig(Config::Parse(
+      "iterations: 3\ncritic_hidden: [64, 32]\nenvs: 4\nanchor_weight: 2.5\n", "ppo.yaml"));
   EXPECT_EQ(o.iterations, 3);
+  EXPECT_EQ(o.anchor_weight, 2.5);
   EXPECT_EQ(o.envs, 4);
   EXPECT_EQ(o.critic_hidden, (std::vector<int>{64, 32}));
   test_support::ExpectError(

@@ -24,7 +24,10 @@
 //   it is (the actor frozen), so that a distilled actor is not wrecked at the start
 //   (arXiv 2602.23804, facts.md);
 // - domain randomisation per episode: the box's mass and friction scaled, the feet's friction
-//   drawn from a range, and pushes (a random pelvis velocity change every push interval).
+//   drawn from a range, and pushes (a random pelvis velocity change every push interval);
+// - optionally (anchor_weight > 0) a term that keeps the actor near the one it started from:
+//   anchor_weight x the mean squared difference of their mean actions on the iteration's states
+//   (a KL penalty towards the distilled actor: at a fixed std sigma, KL = |mu - mu0|^2 / 2 sigma^2).
 #pragma once
 
 #include <cstdint>
@@ -60,6 +63,11 @@ struct PpoOptions {
   // PPO fine-tuned a distilled student (docs/policy.md).
   double reward_leg_weight = 0.0;
   double reward_leg_sigma = 0.04;  // rad
+  // The actor kept near the one this run started from (the distilled actor): + anchor_weight x
+  // mean over samples and joints of (mu - mu_start)^2 in the actor's loss (0: none). At CPU batch
+  // sizes the policy gradient alone moved a distilled student away from its teacher's behaviour
+  // (docs/policy.md).
+  double anchor_weight = 0.0;
   // Randomisation (1 / 0 ranges turn a term off).
   double box_mass_scale_min = 0.8, box_mass_scale_max = 1.2;
   double box_friction_scale_min = 0.8, box_friction_scale_max = 1.2;
@@ -80,6 +88,7 @@ struct PpoIteration {
   double mean_episode_s = 0;  // their length
   int episodes = 0, falls = 0;
   double value_loss = 0, surrogate = 0, entropy = 0, kl = 0, lr = 0, std = 0;
+  double anchor = 0;  // mean squared difference of the mean action from the start actor's
   double physics_s = 0, network_s = 0, update_s = 0, wall_s = 0;  // where the time went
   double start_concentration = 1;  // the likeliest start bin over the uniform one, after it
 };
