@@ -27,7 +27,7 @@
 //   drawn from a range, and pushes (a random pelvis velocity change every push interval);
 // - optionally (anchor_weight > 0) a term that keeps the actor near the one it started from:
 //   anchor_weight x the mean squared difference of their mean actions on the iteration's states
-//   (a KL penalty towards the distilled actor: at a fixed std sigma, KL = |mu - mu0|^2 / 2 sigma^2).
+//   (a KL penalty towards the distilled actor: at a fixed std s, KL = |mu - mu0|^2 / 2 s^2).
 #pragma once
 
 #include <cstdint>
