@@ -32,10 +32,12 @@ constexpr int kJoints = sim::kNumJoints;
 class DaggerTracker : public tracking::Tracker {
  public:
   DaggerTracker(tracking::Tracker& teacher, tracking::PolicyTracker& student, double beta,
-                uint64_t seed, double clip, std::vector<float>& obs, std::vector<float>& labels)
+                bool teacher_start, uint64_t seed, double clip, std::vector<float>& obs,
+                std::vector<float>& labels)
       : teacher_(teacher),
         student_(student),
         beta_(beta),
+        teacher_start_(teacher_start),
         rng_(seed),
         clip_(clip),
         obs_(obs),
@@ -45,7 +47,10 @@ class DaggerTracker : public tracking::Tracker {
     teacher_.Reset(reference, start_frame, scene);
     student_.Reset(reference, start_frame, scene);
   }
-  const motion::Clip* StartReference() const override { return teacher_.StartReference(); }
+  // The teacher's corrected start, or the reference as given (as the student is evaluated).
+  const motion::Clip* StartReference() const override {
+    return teacher_start_ ? teacher_.StartReference() : nullptr;
+  }
   sim::PdCommand Act(const sim::Scene& scene, int frame) override {
     const sim::PdCommand teacher = teacher_.Act(scene, frame);
     const sim::PdCommand student = student_.Act(scene, frame);
@@ -69,6 +74,7 @@ class DaggerTracker : public tracking::Tracker {
   tracking::Tracker& teacher_;
   tracking::PolicyTracker& student_;
   double beta_;
+  bool teacher_start_;
   std::mt19937_64 rng_;
   double clip_;
   std::vector<float>& obs_;
@@ -123,8 +129,9 @@ std::vector<EpisodeResult> RunEpisodes(const policy::MlpPolicy& policy,
               : beta;
       try {
         sim::Scene scene(c.scene);
-        DaggerTracker dagger(teacher_for(c), student, step_beta, rng(), options.action_clip, r.obs,
-                             r.labels);
+        DaggerTracker dagger(teacher_for(c), student, step_beta,
+                             options.start_state == DaggerOptions::StartState::kTeacher, rng(),
+                             options.action_clip, r.obs, r.labels);
         const tracking::RolloutResult out = tracking::RunRollout(scene, dagger, c.clip, ro);
         r.completed = out.completed;
         r.tracked_s = out.tracked_duration;
@@ -177,6 +184,9 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   o.threads = static_cast<int>(s.GetInt("threads", o.threads, Range::Between(1, 1024)));
   o.seed = static_cast<uint64_t>(
       s.GetInt("seed", static_cast<int64_t>(o.seed), Range::Between(0, 1e15)));
+  o.start_state = s.GetEnum("start_state", {"reference", "teacher"}, "reference") == "teacher"
+                      ? DaggerOptions::StartState::kTeacher
+                      : DaggerOptions::StartState::kReference;
   o.start = StartSamplingOptions::FromConfig(s, o.start.alpha);
   s.CheckNoUnknownKeys();
   return o;

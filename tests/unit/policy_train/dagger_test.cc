@@ -4,8 +4,11 @@
 // give a student that stands to the end, as its teacher does.
 #include "dart/policy_train/dagger.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "dart/core/error.h"
@@ -94,6 +97,45 @@ TEST(Dagger, AStudentOfWbcStandsWhereAFreshNetworkFalls) {
   EXPECT_LT(zero_s, 2.0);
   EXPECT_LT(fresh_s, 2.0);
   EXPECT_NEAR(student_s, 3.98, 1e-9) << "the student did not stand to the end";
+}
+
+// The episode's physics starts where the evaluator starts the student (the reference as given),
+// unless start_state: teacher (wbc's filtered first frame). One episode of one step at frame 0:
+// the normaliser's mean is then that one observation, whose joint_pos block is the start pose.
+TEST(Dagger, EpisodesStartFromTheReferenceAsGivenOrTheTeachersStart) {
+  // Raw mocap: its first frame is not wbc's.
+  const motion::Clip demo = tracking::testing::DemoClip();
+  const sim::Scene scene;
+  int offset = 0;
+  for (const policy::ObservationTerm& t :
+       policy::ObservationTerms(policy::ObservationSet::kNoStateEstimation)) {
+    if (t.name == "joint_pos") break;
+    offset += t.size;
+  }
+  auto start_error = [&](const char* start_state) {
+    DaggerOptions o = DaggerOptions::FromConfig(Config::Parse(
+        fmt::format("rounds: 1\nepisodes: 1\nmax_episode_frames: 2\nepochs: 1\nhidden: [8]\n"
+                    "threads: 1\nstart_first_frame_share: 1\nstart_state: {}\n",
+                    start_state),
+        "dagger.yaml"));
+    policy::MlpPolicy p =
+        policy::MlpPolicy::Init(policy::ObservationSet::kNoStateEstimation, {8}, scene.joints(), 1);
+    TrainDagger(p, {{"demo", demo, {}, nullptr}}, o);
+    double worst = 0;
+    for (int j = 0; j < sim::kNumJoints; ++j) {
+      const double q0 = demo.joint_pos(0, j) - p.default_q()[j];
+      worst = std::max(worst, std::abs(p.normalizer().mean[offset + j] - q0));
+    }
+    return worst;
+  };
+  const double reference = start_error("reference"), teacher = start_error("teacher");
+  std::printf(
+      "demo frame 0: start pose off the reference by %.2e rad (reference), %.3f (teacher)\n",
+      reference, teacher);
+  EXPECT_LT(reference, 1e-5);  // float rounding of the observation
+  EXPECT_GT(teacher, 0.2);     // measured 0.229 rad (wbc's filter on this frame)
+  EXPECT_THROW(DaggerOptions::FromConfig(Config::Parse("start_state: filtered\n", "dagger.yaml")),
+               Error);
 }
 
 TEST(Dagger, OptionsAreReadAndCheckedByName) {
