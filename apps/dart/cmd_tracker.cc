@@ -86,6 +86,8 @@ void RunDaggerStage(const TrainArgs& a, policy::MlpPolicy& policy,
              options.rounds, options.episodes, policy::ToString(policy.observation_set()),
              policy.observation_size(), options.teacher);
   const fs::path log = fs::path(a.output).replace_extension(".csv");
+  // A resumed run written to a new output starts its own CSV, with the header.
+  append = append && fs::exists(log) && fs::file_size(log) > 0;
   std::ofstream csv(log, append ? std::ios::app : std::ios::trunc);
   if (!append) {
     csv << "round,beta,samples,loss,episodes,to_end,mean_tracked_s,wall_s,start_concentration\n";

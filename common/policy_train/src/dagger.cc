@@ -184,9 +184,9 @@ DaggerOptions DaggerOptions::FromConfig(const Config& s) {
   o.threads = static_cast<int>(s.GetInt("threads", o.threads, Range::Between(1, 1024)));
   o.seed = static_cast<uint64_t>(
       s.GetInt("seed", static_cast<int64_t>(o.seed), Range::Between(0, 1e15)));
-  o.start_state = s.GetEnum("start_state", {"reference", "teacher"}, "reference") == "teacher"
-                      ? DaggerOptions::StartState::kTeacher
-                      : DaggerOptions::StartState::kReference;
+  o.start_state = s.GetEnum("start_state", {"teacher", "reference"}, "teacher") == "reference"
+                      ? DaggerOptions::StartState::kReference
+                      : DaggerOptions::StartState::kTeacher;
   o.start = StartSamplingOptions::FromConfig(s, o.start.alpha);
   s.CheckNoUnknownKeys();
   return o;

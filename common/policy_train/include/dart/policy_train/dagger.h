@@ -49,13 +49,13 @@ struct DaggerOptions {
   std::string teacher_config = "";  // YAML of the teacher's options ("" = its defaults)
   int threads = 2;
   uint64_t seed = 1;
-  // Where an episode's physics starts (key `start_state`): kReference, the reference as given at
-  // the start frame, as the evaluator starts the student (`policy` has no corrected start); or
-  // kTeacher, the teacher's corrected start (wbc's filtered clip: soles flat on the floor), as
-  // the teacher is evaluated. They differ on raw mocap (the shared demo's first frame: 0.23 rad,
-  // 0.15 m), not on the seeds, which are filtered when authored.
+  // Where an episode's physics starts (key `start_state`): kTeacher, the teacher's corrected
+  // start (wbc's filtered clip: soles flat on the floor), as the teacher is evaluated; or
+  // kReference, the reference as given at the start frame, as the evaluator starts the student
+  // (`policy` has no corrected start). They differ on raw mocap (the shared demo's first frame:
+  // 0.23 rad, 0.15 m), not on the seeds, which are filtered when authored (docs/policy.md).
   enum class StartState { kReference, kTeacher };
-  StartState start_state = StartState::kReference;
+  StartState start_state = StartState::kTeacher;
   // Episode starts (start_sampler.h): a Step after each round, so alpha weighs a round's falls.
   StartSamplingOptions start{
       .adaptive = false, .alpha = 0.2, .uniform_ratio = 0.1, .bin_frames = 50};
