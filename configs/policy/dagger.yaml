@@ -22,5 +22,6 @@ adaptive_alpha: 0.2           # the EMA's weight of each round's falls (a step p
 adaptive_uniform_ratio: 0.1   # the uniform share of the start weights
 adaptive_bin_frames: 50       # frames per bin
 start_first_frame_share: 0.0  # the share of starts at frame 0 of a clip (as the evaluator starts)
-start_state: teacher          # teacher: the physics starts from the teacher's corrected start (wbc's filtered
-                              # clip); reference: from the clip as given (as `dart eval` starts the student)
+start_state: teacher          # teacher: the physics starts from the teacher's corrected start
+                              # (wbc's filtered clip); reference: from the clip as given, as
+                              # `dart eval --tracker policy` starts the student (raw mocap needs it)
