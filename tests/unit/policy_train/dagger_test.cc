@@ -99,9 +99,10 @@ TEST(Dagger, AStudentOfWbcStandsWhereAFreshNetworkFalls) {
   EXPECT_NEAR(student_s, 3.98, 1e-9) << "the student did not stand to the end";
 }
 
-// The episode's physics starts where the evaluator starts the student (the reference as given),
-// unless start_state: teacher (wbc's filtered first frame). One episode of one step at frame 0:
-// the normaliser's mean is then that one observation, whose joint_pos block is the start pose.
+// start_state: reference starts the episode's physics where the evaluator starts the student (the
+// reference as given); teacher (the default) from wbc's filtered first frame. One episode of one
+// step at frame 0: the normaliser's mean is then that one observation, whose joint_pos block is
+// the start pose.
 TEST(Dagger, EpisodesStartFromTheReferenceAsGivenOrTheTeachersStart) {
   // Raw mocap: its first frame is not wbc's.
   const motion::Clip demo = tracking::testing::DemoClip();
